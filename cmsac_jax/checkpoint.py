@@ -1,0 +1,129 @@
+"""Orbax checkpoints of the full training state, with the actor saved as its own item.
+
+Layout of `<run>/checkpoints/<env_steps>/`:
+  state/  the whole TrainState (params, targets, optimizer states, temperatures, RNG, env states,
+          counters, replay buffer): enough to resume bit for bit.
+  actor/  the actor parameters alone, so evaluation never reads the replay buffer.
+  meta/   JSON: env steps, chunk index, and the shape signature of `state` (path, shape, dtype per
+          leaf), used to refuse a resume whose config changes shapes before anything is restored.
+
+Orbax writes each step into a temporary folder and renames it when complete, so a process killed
+mid-save leaves no step that looks finished. A finished step whose files were damaged afterwards
+fails to restore; `restore_latest` then falls back to the previous good step and says so.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from typing import Any
+
+import jax
+import numpy as np
+import orbax.checkpoint as ocp
+
+
+class CheckpointError(RuntimeError):
+    pass
+
+
+def shape_signature(tree: Any) -> list[list]:
+    """[[path, shape, dtype], ...] for every leaf of a pytree (arrays or ShapeDtypeStructs)."""
+    leaves = jax.tree_util.tree_flatten_with_path(tree)[0]
+    return [[jax.tree_util.keystr(p), list(np.shape(x)), str(np.dtype(x.dtype))] for p, x in leaves]
+
+
+def signature_mismatch(saved: list, expected: list) -> str | None:
+    """A readable description of the first differences between two shape signatures, or None."""
+    saved_d = {p: (tuple(s), d) for p, s, d in saved}
+    exp_d = {p: (tuple(s), d) for p, s, d in expected}
+    lines = []
+    for p in exp_d:
+        if p not in saved_d:
+            lines.append(f"  {p}: not in the checkpoint")
+        elif saved_d[p] != exp_d[p]:
+            (s0, d0), (s1, d1) = saved_d[p], exp_d[p]
+            lines.append(f"  {p}: checkpoint has {d0}{list(s0)}, this config needs {d1}{list(s1)}")
+    for p in saved_d:
+        if p not in exp_d:
+            lines.append(f"  {p}: in the checkpoint but not in this config's state")
+    if not lines:
+        return None
+    more = f"\n  ... and {len(lines) - 8} more" if len(lines) > 8 else ""
+    return "\n".join(lines[:8]) + more
+
+
+class Checkpointer:
+    """Saves and restores TrainStates under `directory` (one orbax step per env-step count)."""
+
+    def __init__(self, directory: str, max_to_keep: int | None = 3, read_only: bool = False):
+        self.directory = os.path.abspath(directory)
+        options = ocp.CheckpointManagerOptions(
+            max_to_keep=max_to_keep,
+            enable_async_checkpointing=False,
+            create=not read_only,
+            read_only=read_only,
+        )
+        self._manager = ocp.CheckpointManager(self.directory, options=options)
+
+    def steps(self) -> list[int]:
+        self._manager.reload()
+        return sorted(self._manager.all_steps())
+
+    def save(self, step: int, state: Any, actor_params: Any, meta: dict) -> None:
+        meta = dict(meta, step=int(step), signature=shape_signature(state))
+        self._manager.save(
+            int(step),
+            args=ocp.args.Composite(
+                state=ocp.args.StandardSave(state),
+                actor=ocp.args.StandardSave(actor_params),
+                meta=ocp.args.JsonSave(meta),
+            ),
+            force=True,
+        )
+        self._manager.wait_until_finished()
+
+    def meta(self, step: int) -> dict:
+        return self._manager.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
+
+    def restore_state(self, step: int, abstract_state: Any) -> tuple[Any, dict]:
+        """Restores `state` at `step` into the structure of `abstract_state` (ShapeDtypeStructs)."""
+        meta = self.meta(step)
+        mismatch = signature_mismatch(meta["signature"], shape_signature(abstract_state))
+        if mismatch is not None:
+            raise CheckpointError(
+                f"checkpoint {self.directory}/{step} does not fit this config; its shapes differ:\n{mismatch}\n"
+                "Resume with the run's own config.yaml (only keys that keep shapes, such as "
+                "train.total_env_steps, may change), or start a new run with --out."
+            )
+        restored = self._manager.restore(
+            step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract_state))
+        )
+        return restored["state"], meta
+
+    def restore_actor(self, step: int, abstract_actor: Any | None = None) -> tuple[Any, dict]:
+        meta = self.meta(step)
+        args = ocp.args.StandardRestore(abstract_actor) if abstract_actor is not None else ocp.args.StandardRestore()
+        restored = self._manager.restore(step, args=ocp.args.Composite(actor=args))
+        return restored["actor"], meta
+
+    def restore_latest(self, abstract_state: Any) -> tuple[Any, dict] | None:
+        """The newest step that restores cleanly, falling back past damaged ones; None if no steps."""
+        steps = self.steps()
+        for step in reversed(steps):
+            try:
+                return self.restore_state(step, abstract_state)
+            except CheckpointError:
+                raise
+            except Exception as e:  # a damaged step: orbax raises many kinds of errors
+                print(
+                    f"warning: checkpoint step {step} in {self.directory} is damaged "
+                    f"({type(e).__name__}: {str(e)[:200]}); trying the previous one",
+                    file=sys.stderr,
+                )
+        if steps:
+            raise CheckpointError(f"no checkpoint in {self.directory} could be restored (tried steps {steps})")
+        return None
+
+    def close(self) -> None:
+        self._manager.close()

@@ -1,0 +1,23 @@
+# The same program as default.yaml, tiny: used by the tests (well under 2 minutes on a 2-core CPU).
+env:
+  name: tray_balance
+  trajectory: ellipse
+  params:
+    episode_length: 50
+algo:
+  name: cmsac
+  hidden_sizes: [32, 32]
+  batch_size: 32
+  num_init_states: 8
+train:
+  seed: 0
+  num_envs: 8
+  total_env_steps: 1600
+  updates_per_step: 1
+  learning_starts: 400
+  buffer_capacity: 4096
+  chunk_iterations: 50
+  eval_every: 800
+  eval_episodes: 4
+  checkpoint_every: 400
+  keep_checkpoints: 5

@@ -1,0 +1,84 @@
+"""The config tree: typed loading, overrides, and errors that name the key and what is allowed."""
+
+import os
+
+import pytest
+
+from cmsac_jax import config as config_lib
+from cmsac_jax.config import ConfigError
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CONFIGS = sorted(f for f in os.listdir(os.path.join(ROOT, "configs")) if f.endswith(".yaml"))
+
+
+def test_defaults_match_the_paper():
+    a = config_lib.AlgoConfig()
+    assert a.hidden_sizes == (256, 256)
+    assert a.actor_lr == a.critic_lr == 3e-4
+    assert a.gamma == 0.99
+    assert a.constraint_reward == 0.9
+    assert a.num_init_states == 40
+    assert a.msac_weights == (0.85, 0.16) and a.msac_bias == -0.1
+
+
+def test_override_parses_yaml_values():
+    raw = config_lib.load_raw(None, ["train.num_envs=8", "algo.actor_lr=1e-3", "algo.hidden_sizes=[32,32]",
+                                     "algo.name=msac", "sweep.seed=[0,1,2]"])
+    cfg = config_lib.build(raw)
+    assert cfg.train.num_envs == 8
+    assert cfg.algo.actor_lr == 1e-3
+    assert cfg.algo.hidden_sizes == (32, 32)
+    assert cfg.algo.name == "msac"
+    assert cfg.sweep.axes == {"seed": (0, 1, 2)}
+
+
+def test_sweep_shorthand_in_yaml(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text("sweep:\n  seed: [0, 1]\n  algo.tau: [0.01, 0.005]\n")
+    cfg = config_lib.load(str(p))
+    assert cfg.sweep.axes == {"seed": (0, 1), "algo.tau": (0.01, 0.005)}
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("train.num_env=8", "train.num_env: unknown key; allowed keys are seed, num_envs"),
+        ("trian.num_envs=8", "trian: unknown key; allowed keys are env, algo, train, sweep"),
+        ("train.num_envs=many", "train.num_envs: expected an integer, got 'many'"),
+        ("train.num_envs=2.5", "train.num_envs: expected an integer"),
+        ("algo.actor_lr=fast", "algo.actor_lr: expected a number"),
+        ("algo.name=ppo", "algo.name: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
+        ("algo.critic_update=some", "algo.critic_update: 'some' is not allowed; choose one of 'selected', 'all'"),
+        ("algo.gamma=1.5", "algo.gamma: must be in (0, 1), got 1.5"),
+        ("train.num_envs=0", "train.num_envs: must be > 0, got 0"),
+        ("algo.hidden_sizes=[32,x]", "algo.hidden_sizes[1]: expected an integer"),
+        ("train.buffer_capacity=10", "train.buffer_capacity: must hold at least one step of every copy"),
+        ("train.num_envs", "expected KEY=VALUE"),
+    ],
+)
+def test_bad_values_name_the_key(override, message):
+    with pytest.raises(ConfigError) as e:
+        config_lib.load(None, [override])
+    assert message in str(e.value)
+
+
+def test_missing_config_file_is_named(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        config_lib.load(str(tmp_path / "nope.yaml"))
+
+
+def test_dump_round_trips():
+    cfg = config_lib.load(None, ["algo.hidden_sizes=[8]", "env.params={force_scale: 50.0}"])
+    import yaml
+
+    again = config_lib.build(yaml.safe_load(config_lib.dump(cfg)))
+    assert again == cfg
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_shipped_configs_load(name):
+    import envs
+
+    raw = config_lib.load_raw(os.path.join(ROOT, "configs", name))
+    cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
+    assert cfg.env.trajectory in envs.TRAINING_TRAJECTORIES, "evaluation-only paths are never trained on"

@@ -1,0 +1,111 @@
+"""Train C-MSAC or MSAC on an MJX environment.
+
+    python train.py [--config configs/X.yaml] [--set key=value ...] [--out runs/NAME] [--resume]
+
+Plain `python train.py` runs configs/default.yaml, sized for a laptop CPU. A config with a
+`sweep:` section trains every grid point in one compiled program.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+DEFAULT_CONFIG = os.path.join(os.path.dirname(os.path.abspath(__file__)), "configs", "default.yaml")
+
+# Report names the paper uses, over the tray env's per-step metrics (normalized by T).
+TRAY_ALIASES = {
+    "eval/target_reward": "eval/r_target",
+    "eval/lift_reward": "eval/r_lift",
+    "eval/on_target_ratio": "eval/on_target",
+}
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--config", default=None, help="YAML config (default: configs/default.yaml, or the run's own with --resume)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override any config key, e.g. --set train.num_envs=128 --set sweep.seed=[0,1,2]")
+    p.add_argument("--out", default=None, help="run folder (default: runs/<config name>-<time>)")
+    p.add_argument("--resume", action="store_true", help="continue the run in --out from its latest checkpoint")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p.parse_args(argv)
+
+
+def load_config(args):
+    """The typed config, validated before anything is compiled (imports stay light until then)."""
+    import envs
+    from cmsac_jax import config as config_lib
+
+    path = args.config
+    if args.resume:
+        if args.out is None:
+            raise config_lib.ConfigError("--resume needs --out: the run folder to continue")
+        if path is None:
+            path = os.path.join(args.out, "config.yaml")
+            if not os.path.isfile(path):
+                raise config_lib.ConfigError(f"--resume: {args.out} is not a run folder (no config.yaml)")
+    elif path is None:
+        path = DEFAULT_CONFIG
+    raw = config_lib.load_raw(path, args.set)
+    name = (raw.get("env") or {}).get("name", config_lib.EnvConfig.name)
+    try:
+        params_class = envs.config_class(name)
+    except ValueError as e:
+        raise config_lib.ConfigError(f"env.name: {e}") from None
+    cfg = config_lib.build(raw, params_class)
+    if cfg.env.trajectory not in envs.TRAJECTORIES:
+        raise config_lib.ConfigError(
+            f"env.trajectory: {cfg.env.trajectory!r} is not a trajectory; choose one of {', '.join(envs.TRAJECTORIES)}"
+        )
+    return cfg, path
+
+
+def make_env(cfg):
+    import envs
+
+    return envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.checkpoint import CheckpointError
+    from cmsac_jax.runner import RunError
+
+    try:
+        cfg, path = load_config(args)
+        out = args.out or os.path.join("runs", f"{os.path.splitext(os.path.basename(path))[0]}-{time.strftime('%Y%m%d-%H%M%S')}")
+        from cmsac_jax import sweep as sweep_lib
+
+        if cfg.sweep.axes:
+            sweep_lib.check_sweep(cfg)
+        # Refuse an existing folder before compiling anything.
+        from cmsac_jax.runner import prepare_run_dir
+
+        prepare_run_dir(out, args.resume)
+        env = make_env(cfg)
+        from cmsac_jax.training import Hyperparams, make_trainer
+
+        print(f"training {cfg.algo.name} on {cfg.env.name}/{cfg.env.trajectory} into {out}", file=sys.stderr)
+        if cfg.sweep.axes:
+            result = sweep_lib.train_sweep(cfg, env, out, make_trainer, Hyperparams.from_config,
+                                           resume=args.resume, aliases=TRAY_ALIASES, progress=not args.no_progress)
+        else:
+            from cmsac_jax.runner import train_run
+
+            result = train_run(cfg, env, out, make_trainer, Hyperparams.from_config, resume=args.resume,
+                               aliases=TRAY_ALIASES, progress=not args.no_progress)
+    except (config_lib.ConfigError, RunError, CheckpointError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    final = result.summary.get("final", {})
+    shown = {k: final[k] for k in sorted(final) if k in TRAY_ALIASES or k.startswith("eval/return")}
+    print(f"done: {out}  " + "  ".join(f"{k}={v:.4g}" for k, v in shown.items() if v is not None))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
