@@ -1,5 +1,13 @@
-"""cmsac_jax: constrained multi-agent soft actor-critic (C-MSAC) and MSAC in JAX.
+"""cmsac-jax: C-MSAC and MSAC learners in JAX. Knows only the env contract (see `toy.py`)."""
 
-The library knows nothing of any particular task: it meets environments only through the
-multi-agent env contract described in docs/env_contract.md.
-"""
+from cmsac_jax.acting import RolloutResult, rollout
+from cmsac_jax.hyperparams import Hyperparams
+from cmsac_jax.networks import Networks, join_agents, split_agents
+from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
+from cmsac_jax.training import LearnerState, Trainer, TrainState, make_trainer
+
+__all__ = [
+    "Hyperparams", "LearnerState", "Networks", "RolloutResult", "TrainState", "Trainer",
+    "constraint_threshold", "estimate_returns", "join_agents", "make_trainer", "rollout",
+    "select_phase", "split_agents",
+]

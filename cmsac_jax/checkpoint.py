@@ -70,17 +70,15 @@ class Checkpointer:
         self._manager.reload()
         return sorted(self._manager.all_steps())
 
-    def save(self, step: int, state: Any, actor_params: Any, meta: dict) -> None:
-        meta = dict(meta, step=int(step), signature=shape_signature(state))
-        self._manager.save(
-            int(step),
-            args=ocp.args.Composite(
-                state=ocp.args.StandardSave(state),
-                actor=ocp.args.StandardSave(actor_params),
-                meta=ocp.args.JsonSave(meta),
-            ),
-            force=True,
-        )
+    def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:
+        """Saves `state` (None: the actor alone, as a sweep's per-run folders do) and the actor."""
+        items = {"actor": ocp.args.StandardSave(actor_params)}
+        meta = dict(meta, step=int(step), signature=None)
+        if state is not None:
+            items["state"] = ocp.args.StandardSave(state)
+            meta["signature"] = shape_signature(state)
+        items["meta"] = ocp.args.JsonSave(meta)
+        self._manager.save(int(step), args=ocp.args.Composite(**items), force=True)
         self._manager.wait_until_finished()
 
     def meta(self, step: int) -> dict:
@@ -89,6 +87,8 @@ class Checkpointer:
     def restore_state(self, step: int, abstract_state: Any) -> tuple[Any, dict]:
         """Restores `state` at `step` into the structure of `abstract_state` (ShapeDtypeStructs)."""
         meta = self.meta(step)
+        if meta.get("signature") is None:
+            raise CheckpointError(f"checkpoint {self.directory}/{step} holds only the actor; it cannot resume training")
         mismatch = signature_mismatch(meta["signature"], shape_signature(abstract_state))
         if mismatch is not None:
             raise CheckpointError(

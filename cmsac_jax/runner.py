@@ -3,7 +3,13 @@
 Python only wakes up between compiled chunks (`trainer.run_chunk`). Everything a resumed run
 needs lives in the checkpointed TrainState, and evaluation keys derive from (seed, env_steps),
 so a run resumed from any checkpoint writes the same metrics lines as one that never stopped.
-Only the wall-clock fields (`wall_s`, `env_steps_per_s`) differ between such runs.
+Only the wall-clock fields (`WALL_CLOCK_KEYS`) differ between such runs.
+
+One loop serves a single run and a sweep. A sweep is the same program vmapped over a leading
+run axis: one compiled chunk trains every grid point, and each grid point still gets a run
+folder of its own (config.yaml, metrics.jsonl, summary.json, curves, actor checkpoints), so
+evaluation treats it like any other run. The full stacked state is checkpointed at the sweep's
+root, which is what `--resume` continues.
 """
 
 from __future__ import annotations
@@ -14,14 +20,13 @@ import math
 import os
 import sys
 import time
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, Sequence
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 from cmsac_jax import config as config_lib
-from cmsac_jax.checkpoint import Checkpointer, CheckpointError
+from cmsac_jax.checkpoint import Checkpointer
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
 
@@ -90,11 +95,17 @@ def _rewrite_metrics(path: str, rows: list[dict]) -> None:
     os.replace(tmp, path)
 
 
+def _append(path: str, row: dict) -> None:
+    with open(path, "a") as f:
+        f.write(json.dumps(row) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
 class _Progress:
-    """A one-line progress bar on stderr with env steps/s and ETA (no dependency beyond tqdm)."""
+    """A one-line progress bar on stderr with env steps/s and ETA."""
 
     def __init__(self, total: int, initial: int, enabled: bool):
-        self.enabled = enabled
         self._bar = None
         if enabled:
             from tqdm import tqdm
@@ -113,125 +124,187 @@ class _Progress:
 
 
 @dataclasses.dataclass
+class Run:
+    """One grid point: its folder, config, and the metrics written so far."""
+
+    out: str
+    cfg: config_lib.Config
+    rows: list = dataclasses.field(default_factory=list)
+
+    @property
+    def metrics_path(self) -> str:
+        return os.path.join(self.out, "metrics.jsonl")
+
+
+@dataclasses.dataclass
 class RunResult:
     out: str
-    rows: list[dict]
+    runs: list
     summary: dict
     state: Any
 
+    @property
+    def rows(self) -> list:
+        return self.runs[0].rows
 
-def train_run(
-    cfg: config_lib.Config,
+
+def train_run(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
+              progress=True, plot=True) -> RunResult:
+    """Trains one run into `out` (a new folder, or an existing run with resume=True)."""
+    return train_runs(cfg, [cfg], env, out, [out], make_trainer, hyperparams_from_config, batched=False,
+                      resume=resume, aliases=aliases, progress=progress, plot=plot)
+
+
+def train_runs(
+    base_cfg: config_lib.Config,
+    run_cfgs: Sequence[config_lib.Config],
     env: Any,
     out: str,
+    run_outs: Sequence[str],
     make_trainer: Callable,
     hyperparams_from_config: Callable,
+    batched: bool,
     resume: bool = False,
     aliases: Mapping[str, str] | None = None,
     progress: bool = True,
     plot: bool = True,
+    before_compile: Callable[[Any], None] | None = None,
 ) -> RunResult:
-    """Trains one run into `out` (a new folder, or an existing run with resume=True).
+    """The chunk loop for one run (batched=False) or a vmapped grid of runs (batched=True).
 
-    aliases: extra metric names for the report, {new_name: existing_eval_key}, e.g.
+    Every run config shares `base_cfg`'s shapes; they differ only in traced hyperparameters and
+    seeds. aliases: extra report names {new: existing_eval_key}, e.g.
     {"eval/target_reward": "eval/r_target"}; the learner itself knows nothing of them.
+    before_compile(abstract_state) runs after shapes are known and before any compilation.
     """
     aliases = dict(aliases or {})
     prepare_run_dir(out, resume)
-    os.makedirs(out, exist_ok=True)
-    cfg_path = os.path.join(out, "config.yaml")
-    metrics_path = os.path.join(out, "metrics.jsonl")
+    runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]
+    for r in runs:
+        os.makedirs(r.out, exist_ok=True)
 
-    trainer = make_trainer(cfg, env)
-    hp = hyperparams_from_config(cfg.algo)
-    seed_key = jax.random.PRNGKey(cfg.train.seed)
-    init_key, eval_root = jax.random.split(seed_key)
+    trainer = make_trainer(base_cfg, env)
+    hps = [hyperparams_from_config(c.algo) for c in run_cfgs]
+    seeds = [jax.random.PRNGKey(c.train.seed) for c in run_cfgs]
+    init_keys = [jax.random.split(k)[0] for k in seeds]
+    eval_roots = [jax.random.split(k)[1] for k in seeds]
 
-    ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=cfg.train.keep_checkpoints)
-    abstract = jax.eval_shape(trainer.init, init_key, hp)
-    state, start_chunk, wall_offset, rows = None, 0, 0.0, []
+    if batched:
+        stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
+        init_args = (stack(init_keys), stack(hps))
+        init = jax.jit(jax.vmap(trainer.init))
+        run_chunk = jax.jit(jax.vmap(trainer.run_chunk), donate_argnums=0)
+        evaluate = jax.jit(jax.vmap(trainer.evaluate))
+        actor_params = jax.vmap(trainer.actor_params)
+        unstack = lambda tree, i: jax.tree.map(lambda x: x[i], tree)
+        eval_keys = lambda steps: np.stack([jax.random.fold_in(k, steps) for k in eval_roots])
+    else:
+        init_args = (init_keys[0], hps[0])
+        init = jax.jit(trainer.init)
+        run_chunk = trainer.run_chunk
+        evaluate = jax.jit(trainer.evaluate)
+        actor_params = trainer.actor_params
+        unstack = lambda tree, i: tree
+        eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
+
+    abstract = jax.eval_shape(init, *init_args)
+    if before_compile is not None:
+        before_compile(abstract)
+
+    root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
+    run_ckpts = [root_ckpt] if not batched else [
+        Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
+
+    state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
     if resume:
-        restored = ckpt.restore_latest(abstract)
+        restored = root_ckpt.restore_latest(abstract)
         if restored is not None:
             state, meta = restored
             start_chunk = int(meta["chunk"])
             wall_offset = float(meta.get("wall_s", 0.0))
-            rows = [r for r in read_metrics(metrics_path) if r["env_steps"] <= int(meta["step"])]
-            _rewrite_metrics(metrics_path, rows)
+            for r in runs:
+                r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
             print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
-    with open(cfg_path, "w") as f:
-        f.write(config_lib.dump(cfg))
+    with open(os.path.join(out, "config.yaml"), "w") as f:
+        f.write(config_lib.dump(base_cfg))
+    if batched:
+        for r in runs:
+            with open(os.path.join(r.out, "config.yaml"), "w") as f:
+                f.write(config_lib.dump(r.cfg))
     if state is None:
-        state = trainer.init(init_key, hp)
-        rows = []
-        _rewrite_metrics(metrics_path, rows)
+        state = init(*init_args)
+        for r in runs:
+            r.rows = []
+    for r in runs:
+        _rewrite_metrics(r.metrics_path, r.rows)
+        if r.rows:
+            episodes[runs.index(r)] = int(r.rows[-1].get("episodes", 0))
 
-    evaluate = jax.jit(trainer.evaluate)
-    chunk_steps = steps_per_chunk(cfg)
-    n_chunks = num_chunks(cfg)
-    total_steps = n_chunks * chunk_steps
+    def run_eval(state, env_steps: int) -> list[dict]:
+        ev = jax.device_get(evaluate(state, eval_keys(env_steps)))
+        out_rows = []
+        for i in range(len(runs)):
+            d = {k: _to_python(v[i] if batched else v) for k, v in ev.items()}
+            for new, old in aliases.items():
+                if old in d:
+                    d[new] = d[old]
+            out_rows.append(d)
+        return out_rows
 
-    def run_eval(state, env_steps: int) -> dict:
-        key = jax.random.fold_in(eval_root, env_steps)
-        ev = {k: _to_python(v) for k, v in jax.device_get(evaluate(state, key)).items()}
-        for new, old in aliases.items():
-            if old in ev:
-                ev[new] = ev[old]
-        return ev
-
-    last_eval = rows[-1] if rows else None
-    latest_eval = {k: v for k, v in (last_eval or {}).items() if k.startswith("eval/")}
-    if start_chunk == 0 and not rows:
+    latest_eval = [{k: v for k, v in (r.rows[-1] if r.rows else {}).items() if k.startswith("eval/")} for r in runs]
+    if start_chunk == 0 and not runs[0].rows:
         latest_eval = run_eval(state, 0)
-        rows.append({"env_steps": 0, "episodes": 0, "wall_s": 0.0, "env_steps_per_s": 0.0, **latest_eval})
-        _append(metrics_path, rows[-1])
-    episodes = int(rows[-1].get("episodes", 0)) if rows else 0
+        for r, ev in zip(runs, latest_eval):
+            r.rows.append({"env_steps": 0, "episodes": 0, "wall_s": 0.0, "env_steps_per_s": 0.0, **ev})
+            _append(r.metrics_path, r.rows[-1])
 
-    bar = _Progress(total_steps, start_chunk * chunk_steps, progress)
+    chunk_steps = steps_per_chunk(base_cfg)
+    n_chunks = num_chunks(base_cfg)
+    bar = _Progress(n_chunks * chunk_steps * len(runs), start_chunk * chunk_steps * len(runs), progress)
     t_start = time.time()
     try:
         for chunk in range(start_chunk, n_chunks):
             t0 = time.time()
-            state, m = trainer.run_chunk(state)
-            m = {k: _to_python(v) for k, v in jax.device_get(m).items()}
+            state, m = run_chunk(state)
+            m = jax.device_get(m)
             dt = time.time() - t0
-            env_steps = (chunk + 1) * chunk_steps
-            prev = chunk * chunk_steps
-            episodes += int(m.pop("train/episodes", 0) or 0)
-            m.pop("env_steps", None)
-            if _crossed(prev, env_steps, cfg.train.eval_every) or chunk == n_chunks - 1:
+            prev, env_steps = chunk * chunk_steps, (chunk + 1) * chunk_steps
+            last = chunk == n_chunks - 1
+            if _crossed(prev, env_steps, base_cfg.train.eval_every) or last:
                 latest_eval = run_eval(state, env_steps)
-            row = {
-                "env_steps": env_steps,
-                "episodes": episodes,
-                "wall_s": wall_offset + time.time() - t_start,
-                "env_steps_per_s": chunk_steps / max(dt, 1e-9),
-                **m,
-                **latest_eval,
-            }
-            rows.append(row)
-            _append(metrics_path, row)
-            if _crossed(prev, env_steps, cfg.train.checkpoint_every) or chunk == n_chunks - 1:
-                ckpt.save(env_steps, state, trainer.actor_params(state),
-                          {"chunk": chunk + 1, "wall_s": row["wall_s"]})
-            bar.update(chunk_steps, _postfix(row))
+            wall = wall_offset + time.time() - t_start
+            for i, r in enumerate(runs):
+                mi = {k: _to_python(v[i] if batched else v) for k, v in m.items()}
+                episodes[i] += int(mi.pop("train/episodes", 0) or 0)
+                mi.pop("env_steps", None)
+                row = {"env_steps": env_steps, "episodes": episodes[i], "wall_s": wall,
+                       "env_steps_per_s": chunk_steps * len(runs) / max(dt, 1e-9), **mi, **latest_eval[i]}
+                r.rows.append(row)
+                _append(r.metrics_path, row)
+            if _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last:
+                meta = {"chunk": chunk + 1, "wall_s": wall}
+                actors = actor_params(state)
+                if batched:
+                    root_ckpt.save(env_steps, state, actors, meta)
+                    for i, c in enumerate(run_ckpts):
+                        c.save(env_steps, None, unstack(actors, i), meta)
+                else:
+                    root_ckpt.save(env_steps, state, actors, meta)
+            bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
     finally:
         bar.close()
-        ckpt.close()
+        for c in {id(c): c for c in [root_ckpt, *run_ckpts]}.values():
+            c.close()
 
-    summary = _summary(cfg, rows)
-    with open(os.path.join(out, "summary.json"), "w") as f:
-        json.dump(summary, f, indent=2)
-    if plot:
-        plot_learning_curves({os.path.basename(out.rstrip("/")): rows}, os.path.join(out, "learning_curve.png"))
-    return RunResult(out=out, rows=rows, summary=summary, state=state)
-
-
-def _append(path: str, row: dict) -> None:
-    with open(path, "a") as f:
-        f.write(json.dumps(row) + "\n")
-        f.flush()
-        os.fsync(f.fileno())
+    summaries = []
+    for r in runs:
+        s = run_summary(r.cfg, r.rows)
+        summaries.append(s)
+        with open(os.path.join(r.out, "summary.json"), "w") as f:
+            json.dump(s, f, indent=2)
+        if plot:
+            plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
+    return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 
 def _postfix(row: dict) -> dict:
@@ -239,12 +312,10 @@ def _postfix(row: dict) -> dict:
     for k, v in row.items():
         if k.startswith("J/") and v is not None:
             out[k] = f"{v:.3g}"
-    if row.get("eval/return_phase0") is not None:
-        out["eval/r0"] = f"{row['eval/return_phase0']:.3f}"
     return out
 
 
-def _summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
+def run_summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
     last = rows[-1]
     timed = [r for r in rows if r.get("env_steps_per_s")]
     return {
@@ -267,25 +338,24 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
     import matplotlib.pyplot as plt
 
     panels = [
-        ("eval/return_phase", "normalized eval return (sum r / T)"),
-        ("J/phase", "constraint estimate J_k (dashed: d_k)"),
+        ("eval/return_phase", "normalized eval return per phase (sum r / T)"),
+        ("J/phase", "constraint estimate J_k (dashed: threshold d_k)"),
         ("phase_fraction/phase", "fraction of updates per phase"),
     ]
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6))
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
-            keys = sorted({k for r in rows for k in r if k.startswith(prefix)})
-            for k in keys:
+            for k in sorted({k for r in rows for k in r if k.startswith(prefix)}):
                 pts = [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None]
-                if pts:
-                    x, y = zip(*pts)
-                    label = f"{name} {k[len(prefix) - len('phase'):]}" if len(runs) > 1 else k[len(prefix) - len("phase"):]
-                    (line,) = ax.plot(x, y, label=label)
-                    if prefix == "J/phase":
-                        thr = [r.get("threshold/" + k[2:]) for r in rows]
-                        thr = [t for t in thr if t is not None]
-                        if thr:
-                            ax.axhline(thr[-1], ls="--", color=line.get_color(), lw=0.8)
+                if not pts:
+                    continue
+                x, y = zip(*pts)
+                phase = k.split("/")[-1]
+                (line,) = ax.plot(x, y, label=f"{name} {phase}" if len(runs) > 1 else phase)
+                if prefix == "J/phase":
+                    thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
+                    if thr:
+                        ax.axhline(thr[-1], ls="--", color=line.get_color(), lw=0.8)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("env steps")
         if ax.get_legend_handles_labels()[0]:

@@ -1,9 +1,198 @@
-"""Hyperparameter and seed sweeps as one vmapped program."""
+"""Hyperparameter and seed sweeps as one vmapped program.
+
+`sweep.axes` maps keys to value lists; the axes combine as a grid. Only keys whose values are
+traced (seeds and the hyperparameters that `Hyperparams` carries) can be swept: every grid point
+then runs in the same compiled program, vmapped over a leading run axis. A key that changes
+array shapes or the program's structure is refused by name before anything is built.
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
+import json
+import os
+from typing import Any, Callable, Mapping
+
+import jax
+import numpy as np
+
+from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
+from cmsac_jax.runner import RunResult, train_runs
+
+# Keys a sweep may vary: traced inside the training state, so one program serves every value.
+SWEEPABLE = (
+    "train.seed",
+    "algo.actor_lr",
+    "algo.critic_lr",
+    "algo.alpha_lr",
+    "algo.tau",
+    "algo.init_alpha",
+    "algo.gamma",
+    "algo.constraint_reward",
+    "algo.msac_weights",
+    "algo.msac_bias",
+)
+
+_WHY_NOT = {
+    "train.updates_per_step": "it is the length of the update scan (a shape); run one sweep per value",
+    "train.num_envs": "it sets the batch of env copies (a shape)",
+    "train.buffer_capacity": "it sets the replay buffer's shape",
+    "algo.batch_size": "it sets the update batch's shape",
+    "algo.hidden_sizes": "it sets the networks' shapes",
+    "algo.num_init_states": "it sets the constraint-estimate batch's shape",
+    "algo.name": "C-MSAC and MSAC have different critic sets (shapes); sweep each in its own config",
+    "algo.critic_update": "it changes the program's structure; sweep each value in its own config",
+    "algo.violated_choice": "it changes the program's structure; sweep each value in its own config",
+}
 
 
-def check_sweep(cfg) -> None:
-    raise ConfigError("sweep: sweeps are not available yet in this version")
+def _canonical(key: str) -> str:
+    return "train.seed" if key == "seed" else key
+
+
+def check_sweep(cfg: config_lib.Config) -> None:
+    """Refuses axes that are not traced, naming the key and why, before anything is compiled."""
+    for key, values in cfg.sweep.axes.items():
+        k = _canonical(key)
+        if k not in SWEEPABLE:
+            why = _WHY_NOT.get(k) or (
+                "environment parameters are compiled into the scene" if k.startswith("env.") else "it is not a config key that a sweep can trace")
+            raise ConfigError(
+                f"sweep.{key}: cannot be swept: {why}. Sweepable keys are: "
+                + ", ".join("seed" if s == "train.seed" else s for s in SWEEPABLE)
+            )
+        if not isinstance(values, (list, tuple)) or len(values) == 0:
+            raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
+
+
+def _replace(cfg: config_lib.Config, key: str, value: Any) -> config_lib.Config:
+    section, field = key.split(".")
+    raw = config_lib.to_dict(cfg)
+    raw[section][field] = value
+    raw["sweep"] = {"axes": {}}
+    return config_lib.build(raw)
+
+
+def grid(cfg: config_lib.Config) -> list[tuple[dict, config_lib.Config]]:
+    """Every grid point as (settings, its own config without a sweep section), in axis order."""
+    check_sweep(cfg)
+    keys = list(cfg.sweep.axes)
+    points = []
+    for values in itertools.product(*(cfg.sweep.axes[k] for k in keys)):
+        run_cfg = dataclasses.replace(cfg, sweep=config_lib.SweepConfig())
+        for k, v in zip(keys, values):
+            run_cfg = _replace(run_cfg, _canonical(k), v)
+        points.append((dict(zip(keys, values)), run_cfg))
+    return points
+
+
+# --------------------------------------------------------------------------- memory planning
+
+_HINTS = {"buffer": "train.buffer_capacity", "replay": "train.buffer_capacity", "env": "train.num_envs"}
+
+
+def _bytes(tree: Any) -> int:
+    return int(sum(np.prod(x.shape) * np.dtype(x.dtype).itemsize for x in jax.tree.leaves(tree)))
+
+
+def memory_terms(abstract_state: Any) -> dict[str, int]:
+    """Bytes per top-level field of the (possibly stacked) training state."""
+    if dataclasses.is_dataclass(abstract_state):
+        return {f.name: _bytes(getattr(abstract_state, f.name)) for f in dataclasses.fields(abstract_state)}
+    if isinstance(abstract_state, Mapping):
+        return {k: _bytes(v) for k, v in abstract_state.items()}
+    return {"state": _bytes(abstract_state)}
+
+
+def device_memory_bytes() -> int | None:
+    dev = jax.devices()[0]
+    try:
+        stats = dev.memory_stats()
+    except Exception:
+        stats = None
+    if stats and stats.get("bytes_limit"):
+        return int(stats["bytes_limit"])
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError):
+        return None
+
+
+def _gib(n: float) -> str:
+    return f"{n / 2**30:.2f} GiB"
+
+
+# The compiled chunk needs room beside the state it updates in place (batches, activations,
+# the env step's temporaries): plan for the state twice over.
+HEADROOM = 2.0
+
+
+def plan_memory(abstract_state: Any, num_runs: int, available: int | None = None, log=print) -> None:
+    """Says how much device memory the run(s) need and refuses what cannot fit."""
+    terms = memory_terms(abstract_state)
+    total = sum(terms.values())
+    need = total * HEADROOM
+    available = device_memory_bytes() if available is None else available
+    parts = ", ".join(f"{k} {_gib(v)}" for k, v in sorted(terms.items(), key=lambda kv: -kv[1]) if v)
+    log(f"memory plan: {num_runs} run(s), state {_gib(total)} ({parts}); "
+        f"with headroom x{HEADROOM:g}: {_gib(need)} of {_gib(available) if available else 'unknown'} available")
+    if available is not None and need > available:
+        big = max(terms, key=terms.get)
+        hint = next((v for k, v in _HINTS.items() if k in big.lower()), None)
+        raise ConfigError(
+            f"the run needs about {_gib(need)} of device memory but {_gib(available)} is available; "
+            f"the biggest term is {big} ({_gib(terms[big])} for {num_runs} run(s))"
+            + (f": lower {hint} or sweep fewer grid points" if hint else ": sweep fewer grid points")
+        )
+
+
+# --------------------------------------------------------------------------- the sweep
+
+
+def _score_key(row: dict) -> str:
+    if "eval/target_reward" in row:
+        return "eval/target_reward"
+    phases = sorted(k for k in row if k.startswith("eval/return_phase"))
+    return phases[-1] if phases else "eval/episode_length"
+
+
+def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
+                progress=True, plot=True) -> RunResult:
+    points = grid(cfg)
+    run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
+    result = train_runs(
+        cfg, [c for _, c in points], env, out, run_outs, make_trainer, hyperparams_from_config,
+        batched=True, resume=resume, aliases=aliases, progress=progress, plot=plot,
+        before_compile=lambda a: plan_memory(a, len(points)),
+    )
+    entries = []
+    for (settings, _), run in zip(points, result.runs):
+        final = run.rows[-1]
+        entries.append({"run": os.path.basename(run.out), "settings": settings,
+                        "final": {k: v for k, v in final.items() if k.startswith(("eval/", "J/"))}})
+    key = _score_key(result.runs[0].rows[-1])
+    entries.sort(key=lambda e: -(e["final"].get(key) if e["final"].get(key) is not None else -np.inf))
+    summary = {"num_runs": len(points), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
+               "sorted_by": key, "runs": entries}
+    with open(os.path.join(out, "sweep.json"), "w") as f:
+        json.dump(summary, f, indent=2)
+    with open(os.path.join(out, "sweep.md"), "w") as f:
+        f.write(sweep_markdown(summary))
+    result.summary = {"final": entries[0]["final"], "sweep": summary}
+    return result
+
+
+def sweep_markdown(summary: dict) -> str:
+    axes = list(summary["axes"])
+    cols = [summary["sorted_by"]] + sorted(
+        {k for e in summary["runs"] for k in e["final"]} - {summary["sorted_by"]})[:6]
+    lines = [f"# Sweep: {summary['num_runs']} runs, best first by `{summary['sorted_by']}`", "",
+             "| run | " + " | ".join(axes) + " | " + " | ".join(cols) + " |",
+             "|---" * (1 + len(axes) + len(cols)) + "|"]
+    for e in summary["runs"]:
+        vals = [str(e["settings"][a]) for a in axes]
+        nums = [("-" if e["final"].get(c) is None else f"{e['final'][c]:.4g}") for c in cols]
+        lines.append(f"| {e['run']} | " + " | ".join(vals) + " | " + " | ".join(nums) + " |")
+    return "\n".join(lines) + "\n"

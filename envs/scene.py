@@ -89,7 +89,7 @@ def _physics_bodies(p: SceneParams) -> str:
 def _humanoid(p: SceneParams, agent: int) -> str:
   """One upper body, fixed to the world, facing the tray along its local +x."""
   x = -p.body_distance if agent == 0 else p.body_distance
-  yaw = 0 if agent == 0 else 180
+  yaw = 0.0 if agent == 0 else np.pi
   vis = 'contype="0" conaffinity="0" group="1"'
   arms = []
   for side, y in (("r", -p.shoulder_half_width), ("l", p.shoulder_half_width)):
@@ -117,7 +117,7 @@ def _humanoid(p: SceneParams, agent: int) -> str:
       </body>""")
   sh = p.shoulder_height
   return f"""
-    <body name="human{agent}" pos="{x} 0 0" euler="0 0 {yaw}">
+    <body name="human{agent}" pos="{x} 0 0" euler="0 0 {yaw:.9f}">
       <geom type="capsule" fromto="0 -0.09 0.05 0 -0.09 0.9" size="0.06" {vis}
             rgba="0.25 0.25 0.3 1"/>
       <geom type="capsule" fromto="0 0.09 0.05 0 0.09 0.9" size="0.06" {vis}
@@ -142,7 +142,7 @@ def grip_site_names() -> tuple[str, ...]:
 
 
 def _option(p: SceneParams) -> str:
-  return (f'<option timestep="{p.physics_dt}" iterations="{p.solver_iterations}"'
+  return ('<compiler angle="radian"/>\n  ' f'<option timestep="{p.physics_dt}" iterations="{p.solver_iterations}"'
           f' ls_iterations="{p.ls_iterations}"/>')
 
 
@@ -158,6 +158,7 @@ def physics_xml(p: SceneParams) -> str:
 
 def arms_xml(p: SceneParams) -> str:
   return f"""<mujoco model="tray_balance_arms">
+  <compiler angle="radian"/>
   <worldbody>
 {_humanoid(p, 0)}
 {_humanoid(p, 1)}

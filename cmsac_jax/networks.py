@@ -1,0 +1,125 @@
+"""Per-agent tanh-Gaussian actors and per-agent, per-phase twin centralized critics.
+
+Agents, phases and twins are stacked leading axes of ONE parameter pytree (built by vmapping
+`init` over keys), never Python loops over copies:
+
+- actor params: every leaf `(num_agents, ...)`; actor i sees only its own observation.
+- critic params: every leaf `(num_agents, num_phases, 2, ...)`; each critic sees the flat
+  observation of all agents and the flat action of all agents (centralized training).
+
+Observations and actions cross this module in two layouts:
+- flat, agent-major, as the env returns them: `(..., num_agents * size)`;
+- per agent, agent axis first: `(num_agents, ..., size)` (what vmapped actors consume).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import flax.linen as nn
+import jax
+import jax.numpy as jnp
+
+Params = Any
+
+LOG_STD_MIN = -5.0
+LOG_STD_MAX = 2.0
+
+
+class MLP(nn.Module):
+    """len(hidden_sizes) relu layers and a linear output layer."""
+
+    hidden_sizes: Sequence[int]
+    out_size: int
+
+    @nn.compact
+    def __call__(self, x: jax.Array) -> jax.Array:
+        for size in self.hidden_sizes:
+            x = nn.relu(nn.Dense(size)(x))
+        return nn.Dense(self.out_size)(x)
+
+
+def split_agents(flat: jax.Array, num_agents: int) -> jax.Array:
+    """`(..., num_agents * d)` agent-major -> `(num_agents, ..., d)`."""
+    per_agent = flat.reshape(flat.shape[:-1] + (num_agents, flat.shape[-1] // num_agents))
+    return jnp.moveaxis(per_agent, -2, 0)
+
+
+def join_agents(per_agent: jax.Array) -> jax.Array:
+    """`(num_agents, ..., d)` -> `(..., num_agents * d)` agent-major."""
+    moved = jnp.moveaxis(per_agent, 0, -2)
+    return moved.reshape(moved.shape[:-2] + (moved.shape[-2] * moved.shape[-1],))
+
+
+def tanh_gaussian_log_prob(pre_tanh: jax.Array, mean: jax.Array, log_std: jax.Array) -> jax.Array:
+    """log pi(tanh(u)) for u ~ N(mean, exp(log_std)), summed over the last (action) axis."""
+    normal = -0.5 * jnp.square((pre_tanh - mean) / jnp.exp(log_std)) - log_std - 0.5 * jnp.log(2.0 * jnp.pi)
+    # log(1 - tanh(u)^2), written so that it stays finite for large |u|.
+    log_det = 2.0 * (jnp.log(2.0) - pre_tanh - jax.nn.softplus(-2.0 * pre_tanh))
+    return jnp.sum(normal - log_det, axis=-1)
+
+
+@dataclass(frozen=True)
+class Networks:
+    """Static description of the networks; methods are pure functions of params and inputs."""
+
+    num_agents: int
+    num_phases: int
+    agent_obs_size: int
+    agent_action_size: int
+    hidden_sizes: tuple[int, ...]
+
+    @property
+    def actor(self) -> MLP:
+        return MLP(self.hidden_sizes, 2 * self.agent_action_size)
+
+    @property
+    def critic(self) -> MLP:
+        return MLP(self.hidden_sizes, 1)
+
+    def init_actor(self, key: jax.Array) -> Params:
+        keys = jax.random.split(key, self.num_agents)
+        dummy = jnp.zeros((self.agent_obs_size,))
+        return jax.vmap(lambda k: self.actor.init(k, dummy))(keys)
+
+    def init_critic(self, key: jax.Array) -> Params:
+        keys = jax.random.split(key, self.num_agents * self.num_phases * 2)
+        keys = keys.reshape(self.num_agents, self.num_phases, 2, -1)
+        dummy = jnp.zeros((self.num_agents * (self.agent_obs_size + self.agent_action_size),))
+        init = lambda k: self.critic.init(k, dummy)
+        return jax.vmap(jax.vmap(jax.vmap(init)))(keys)
+
+    def actor_dist(self, actor_params: Params, obs: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """obs `(num_agents, ..., agent_obs)` -> mean, log_std `(num_agents, ..., agent_action)`."""
+        out = jax.vmap(self.actor.apply)(actor_params, obs)
+        mean, raw_log_std = jnp.split(out, 2, axis=-1)
+        # A smooth squash keeps gradients alive at the bounds (a hard clip would zero them).
+        log_std = LOG_STD_MIN + 0.5 * (LOG_STD_MAX - LOG_STD_MIN) * (jnp.tanh(raw_log_std) + 1.0)
+        return mean, log_std
+
+    def sample_actions(self, actor_params: Params, obs: jax.Array, key: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """Reparameterized samples: actions `(num_agents, ..., agent_action)` in (-1, 1) and
+        their log-probabilities `(num_agents, ...)`."""
+        mean, log_std = self.actor_dist(actor_params, obs)
+        pre_tanh = mean + jnp.exp(log_std) * jax.random.normal(key, mean.shape)
+        return jnp.tanh(pre_tanh), tanh_gaussian_log_prob(pre_tanh, mean, log_std)
+
+    def deterministic_actions(self, actor_params: Params, obs: jax.Array) -> jax.Array:
+        """tanh of the mean, `(num_agents, ..., agent_action)`."""
+        mean, _ = self.actor_dist(actor_params, obs)
+        return jnp.tanh(mean)
+
+    def q_value(self, one_critic: Params, obs: jax.Array, action: jax.Array) -> jax.Array:
+        """One critic: flat obs `(..., num_agents*agent_obs)`, flat action -> `(...)`."""
+        return self.critic.apply(one_critic, jnp.concatenate([obs, action], axis=-1))[..., 0]
+
+    def twin_q(self, twin_params: Params, obs: jax.Array, action: jax.Array) -> jax.Array:
+        """Twin critics (leading axis 2) -> `(2, ...)`."""
+        return jax.vmap(self.q_value, in_axes=(0, None, None))(twin_params, obs, action)
+
+    def q_values(self, critic_params: Params, obs: jax.Array, action: jax.Array) -> jax.Array:
+        """Every agent's, phase's and twin's critic on the same joint input ->
+        `(num_agents, num_phases, 2, ...)`."""
+        per_phase = jax.vmap(self.twin_q, in_axes=(0, None, None))
+        return jax.vmap(per_phase, in_axes=(0, None, None))(critic_params, obs, action)

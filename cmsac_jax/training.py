@@ -1,0 +1,274 @@
+"""The compiled training loop: `make_trainer(cfg, env)` -> pure `init`, `run_chunk`, `evaluate`.
+
+One iteration = one env step of every copy (uniform random actions until `learning_starts`
+env steps were collected), one replay insert, `updates_per_step` gradient updates, auto-reset.
+`run_chunk` is a `lax.scan` of `chunk_iterations` iterations inside one `jax.jit`; Python only
+sees the state between chunks. MSAC and C-MSAC share all of it: MSAC is the learner with one
+critic set (P = 1) trained on sum_k msac_weights[k] r_k + msac_bias, and no phase selection.
+
+Shapes: N = train.num_envs, A = num_agents, P = learner phases, K = env phases, B = batch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Callable, Optional
+
+import jax
+import jax.numpy as jnp
+import optax
+from brax.envs.base import Env, State
+from flax import struct
+
+from cmsac_jax import losses
+from cmsac_jax.acting import _where_tree, rollout
+from cmsac_jax.config import Config
+from cmsac_jax.hyperparams import Hyperparams
+from cmsac_jax.networks import Networks, Params, join_agents, split_agents
+from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
+from cmsac_jax.replay import ReplayBuffer, Transition, init_buffer, insert, sample
+
+
+@struct.dataclass
+class LearnerState:
+    actor_params: Params  # leaves (A, ...)
+    critic_params: Params  # leaves (A, P, 2, ...)
+    target_critic_params: Params  # leaves (A, P, 2, ...)
+    actor_opt_state: Any  # Adam moments of actor_params
+    critic_opt_state: Any  # Adam state per (agent, phase): count (A, P), moments (A, P, 2, ...)
+    alpha_opt_state: Any
+    log_alpha: jax.Array  # (A,)
+
+
+@struct.dataclass
+class TrainState:
+    learner: LearnerState
+    env_state: State  # leaves (N, ...)
+    episode_return: jax.Array  # (N, K) running sum_t r_k of the current episodes
+    episode_length: jax.Array  # int32 (N,)
+    replay: ReplayBuffer
+    rng: jax.Array  # raw uint32 (2,) key
+    env_steps: jax.Array  # int32 (): transitions collected, summed over copies
+    updates: jax.Array  # int32 (): gradient updates done
+    hparams: Hyperparams
+
+
+@dataclass(frozen=True)
+class Trainer:
+    """Pure functions built from a static config. `chunk` is the un-jitted `run_chunk`, for
+    callers that compose it (e.g. `jax.jit(jax.vmap(trainer.chunk))` in a sweep)."""
+
+    init: Callable[[jax.Array, Hyperparams], TrainState]
+    chunk: Callable[[TrainState], tuple[TrainState, dict]]
+    run_chunk: Callable[[TrainState], tuple[TrainState, dict]]
+    evaluate: Callable[[TrainState, jax.Array], dict]
+    policy: Callable[..., jax.Array]
+    nets: Networks
+    num_phases: int  # learner phases P (1 for MSAC)
+
+
+def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
+    n = jnp.sum(weights)
+    return jnp.where(n > 0, jnp.sum(values * weights) / jnp.maximum(n, 1e-9), jnp.nan)
+
+
+def make_trainer(cfg: Config, env: Env) -> Trainer:
+    algo, train = cfg.algo, cfg.train
+    num_agents, num_env_phases = env.num_agents, env.num_phases
+    msac = algo.name == "msac"
+    num_phases = 1 if msac else num_env_phases
+    if msac and len(algo.msac_weights) != num_env_phases:
+        raise ValueError(
+            f"algo.msac_weights: has {len(algo.msac_weights)} entries but the env has {num_env_phases} phases"
+        )
+    horizon = algo.constraint_horizon or env.episode_length
+    target_entropy = float(algo.target_entropy if algo.target_entropy is not None else -env.agent_action_size)
+    nets = Networks(num_agents, num_phases, env.agent_obs_size, env.agent_action_size, tuple(algo.hidden_sizes))
+    adam = optax.scale_by_adam()
+    per_phase = lambda f: jax.vmap(jax.vmap(f))  # over the (A, P) axes of critic pytrees
+
+    def learner_rewards(phase_rewards: jax.Array, hp: Hyperparams) -> jax.Array:
+        """(B, K) env phase rewards -> (B, P) rewards of the learner's critic sets."""
+        if msac:
+            return (phase_rewards @ hp.msac_weights + hp.msac_bias)[:, None]
+        return phase_rewards
+
+    def thresholds(hp: Hyperparams) -> jax.Array:
+        """(P - 1,) d_k of the constraint phases."""
+        return jnp.full((num_phases - 1,), constraint_threshold(hp.constraint_reward, hp.gamma, horizon))
+
+    def policy(actor_params: Params, obs: jax.Array, key: Optional[jax.Array] = None) -> jax.Array:
+        """Flat obs (..., A*agent_obs) -> flat actions (..., A*agent_action); key None: tanh(mean)."""
+        obs_agents = split_agents(obs, num_agents)
+        if key is None:
+            return join_agents(nets.deterministic_actions(actor_params, obs_agents))
+        return join_agents(nets.sample_actions(actor_params, obs_agents, key)[0])
+
+    def init(key: jax.Array, hp: Hyperparams) -> TrainState:
+        k_actor, k_critic, k_env, k_rng = jax.random.split(key, 4)
+        actor_params = nets.init_actor(k_actor)
+        critic_params = nets.init_critic(k_critic)
+        log_alpha = jnp.full((num_agents,), jnp.log(hp.init_alpha))
+        learner = LearnerState(
+            actor_params=actor_params,
+            critic_params=critic_params,
+            target_critic_params=jax.tree.map(jnp.copy, critic_params),
+            actor_opt_state=adam.init(actor_params),
+            critic_opt_state=per_phase(adam.init)(critic_params),
+            alpha_opt_state=adam.init(log_alpha),
+            log_alpha=log_alpha,
+        )
+        return TrainState(
+            learner=learner,
+            env_state=jax.vmap(env.reset)(jax.random.split(k_env, train.num_envs)),
+            episode_return=jnp.zeros((train.num_envs, num_env_phases)),
+            episode_length=jnp.zeros((train.num_envs,), jnp.int32),
+            replay=init_buffer(train.buffer_capacity, env.observation_size, env.action_size, num_env_phases),
+            rng=k_rng,
+            env_steps=jnp.zeros((), jnp.int32),
+            updates=jnp.zeros((), jnp.int32),
+            hparams=hp,
+        )
+
+    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
+        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
+        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+        returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
+        phase = select_phase(returns, thresholds(hp), algo.violated_choice)  # (A,)
+        selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
+        phase_mask = selected if algo.critic_update == "selected" else jnp.ones_like(selected)
+
+        (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
+            learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
+            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic,
+        )
+        critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
+        critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
+        # Phases left out of this update keep their parameters AND their Adam state.
+        critic_params = _where_tree(phase_mask > 0, critic_params, learner.critic_params)
+        critic_opt = _where_tree(phase_mask > 0, critic_opt, learner.critic_opt_state)
+
+        (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
+            learner.actor_params, nets, critic_params, learner.log_alpha, batch, phase, k_actor
+        )
+        actor_steps, actor_opt = adam.update(actor_grads, learner.actor_opt_state)
+        actor_params = jax.tree.map(lambda p, u: p - hp.actor_lr * u, learner.actor_params, actor_steps)
+
+        (_, alpha_aux), alpha_grad = jax.value_and_grad(losses.alpha_loss, has_aux=True)(
+            learner.log_alpha, actor_aux["log_prob"], batch, target_entropy
+        )
+        alpha_step, alpha_opt = adam.update(alpha_grad, learner.alpha_opt_state)
+        log_alpha = learner.log_alpha - hp.alpha_lr * alpha_step
+
+        target = jax.tree.map(lambda t, p: t + hp.tau * (p - t), learner.target_critic_params, critic_params)
+        new = LearnerState(actor_params, critic_params, target, actor_opt, critic_opt, alpha_opt, log_alpha)
+
+        metrics = {
+            "loss/critic": critic_aux["loss/critic"],
+            "loss/actor": actor_aux["loss/actor"],
+            "loss/alpha": alpha_aux["loss/alpha"],
+            "q/mean": critic_aux["q/mean"],
+            "entropy": alpha_aux["entropy"],
+        }
+        alpha = jnp.exp(log_alpha)
+        metrics.update({f"alpha/agent{i}": alpha[i] for i in range(num_agents)})
+        mean_returns, fraction = jnp.mean(returns, axis=0), jnp.mean(selected, axis=0)
+        for k in range(num_phases):
+            metrics[f"J/phase{k}"] = mean_returns[k]
+            metrics[f"phase_fraction/phase{k}"] = fraction[k]
+        return new, metrics
+
+    def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
+        """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
+        k_init, k_updates = jax.random.split(key)
+        init_obs = jax.vmap(env.reset)(jax.random.split(k_init, algo.num_init_states)).obs  # (m, A*agent_obs)
+
+        def one(learner, k):
+            k_sample, k_update = jax.random.split(k)
+            return update(learner, sample(replay, k_sample, algo.batch_size), init_obs, k_update, hp)
+
+        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step))
+        return learner, jax.tree.map(jnp.mean, metrics)
+
+    def iteration(state: TrainState, _):
+        hp = state.hparams
+        rng, k_act, k_random, k_reset, k_learn = jax.random.split(state.rng, 5)
+        env_state = state.env_state
+        explore = jax.random.uniform(k_random, (train.num_envs, env.action_size), minval=-1.0, maxval=1.0)
+        action = jnp.where(
+            state.env_steps < train.learning_starts, explore, policy(state.learner.actor_params, env_state.obs, k_act)
+        )  # (N, A*agent_action)
+        stepped = jax.vmap(env.step)(env_state, action)
+        valid = 1.0 - stepped.info["discard"]  # (N,)
+        phase_rewards = stepped.info["phase_rewards"]  # (N, K)
+        transition = Transition(
+            obs=env_state.obs,
+            action=action,
+            phase_rewards=phase_rewards,
+            next_obs=stepped.obs,
+            terminated=stepped.done * (1.0 - stepped.info["truncation"]),
+            valid=valid,
+        )
+        replay = insert(state.replay, transition)
+        env_steps = state.env_steps + train.num_envs
+
+        done = stepped.done > 0  # (N,)
+        counted = jnp.where((valid[:, None] > 0) & jnp.isfinite(phase_rewards), phase_rewards, 0.0)
+        episode_return = state.episode_return + counted
+        episode_length = state.episode_length + 1
+        completed = jnp.sum(done)
+        return_sum = jnp.sum(jnp.where(done[:, None], episode_return, 0.0), axis=0) / env.episode_length  # (K,)
+        episode_return = jnp.where(done[:, None], 0.0, episode_return)
+        episode_length = jnp.where(done, 0, episode_length)
+        fresh = jax.vmap(env.reset)(jax.random.split(k_reset, train.num_envs))
+        env_state = _where_tree(done, fresh, stepped)
+
+        do_update = env_steps >= train.learning_starts
+        _, metric_shapes = jax.eval_shape(learn, state.learner, replay, k_learn, hp)
+        skip = lambda learner: (learner, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), metric_shapes))
+        learner, metrics = jax.lax.cond(do_update, lambda l: learn(l, replay, k_learn, hp), skip, state.learner)
+
+        new_state = state.replace(
+            learner=learner, env_state=env_state, episode_return=episode_return, episode_length=episode_length,
+            replay=replay, rng=rng, env_steps=env_steps,
+            updates=state.updates + do_update.astype(jnp.int32) * train.updates_per_step,
+        )
+        return new_state, (metrics, do_update.astype(jnp.float32), completed, return_sum)
+
+    def chunk(state: TrainState) -> tuple[TrainState, dict]:
+        state, (metrics, updated, completed, return_sum) = jax.lax.scan(
+            iteration, state, None, length=train.chunk_iterations
+        )
+        out = {k: _masked_mean(v, updated) for k, v in metrics.items()}
+        for k in range(num_phases - 1):
+            out[f"threshold/phase{k}"] = thresholds(state.hparams)[k]
+        episodes = jnp.sum(completed)
+        totals = jnp.sum(return_sum, axis=0)  # (K,)
+        for k in range(num_env_phases):
+            out[f"train/return_phase{k}"] = jnp.where(episodes > 0, totals[k] / jnp.maximum(episodes, 1), jnp.nan)
+        out["train/episodes"] = episodes
+        out["env_steps"] = state.env_steps
+        out["updates"] = state.updates
+        return state, out
+
+    def evaluate(state: TrainState, key: jax.Array) -> dict:
+        """eval_episodes episodes from fresh resets, deterministic policy, T = episode_length."""
+        k_reset, k_rollout = jax.random.split(key)
+        reset_states = jax.vmap(env.reset)(jax.random.split(k_reset, train.eval_episodes))
+        actor_params = state.learner.actor_params
+        result = rollout(env, lambda obs, _: policy(actor_params, obs), reset_states, env.episode_length, k_rollout)
+        t = env.episode_length
+        out = {f"eval/return_phase{k}": jnp.mean(result.phase_returns[:, k]) / t for k in range(num_env_phases)}
+        out.update({f"eval/{name}": jnp.mean(v) / t for name, v in result.metric_sums.items()})
+        out["eval/episode_length"] = jnp.mean(result.length.astype(jnp.float32))
+        return out
+
+    return Trainer(
+        init=jax.jit(init),
+        chunk=chunk,
+        run_chunk=jax.jit(chunk, donate_argnums=0),
+        evaluate=jax.jit(evaluate),
+        policy=policy,
+        nets=nets,
+        num_phases=num_phases,
+    )

@@ -1,0 +1,43 @@
+"""MJX environments for cmsac-jax. The learner meets them only through
+``make`` and the brax env contract (see docs/environment.md)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from envs.tray_balance import TrayBalance, TrayBalanceConfig, TrayState
+
+TRAJECTORIES = ("ellipse", "s_curve", "square", "triangle")
+# square and triangle measure generalization: evaluation only.
+TRAINING_TRAJECTORIES = ("ellipse", "s_curve")
+
+_ENVS = {"tray_balance": (TrayBalance, TrayBalanceConfig)}
+
+
+def _lookup(name: str):
+  if name not in _ENVS:
+    raise ValueError(f"unknown env {name!r}; choose one of {tuple(_ENVS)}")
+  return _ENVS[name]
+
+
+def config_class(name: str) -> type:
+  """The frozen dataclass of every parameter ``make(name, ...)`` accepts."""
+  return _lookup(name)[1]
+
+
+def make(name: str, trajectory: str = "ellipse", **overrides) -> TrayBalance:
+  """Builds an env; ``overrides`` are fields of ``config_class(name)``."""
+  env_cls, cfg_cls = _lookup(name)
+  if trajectory not in TRAJECTORIES:
+    raise ValueError(f"unknown trajectory {trajectory!r}; choose one of "
+                     f"{TRAJECTORIES}")
+  allowed = [f.name for f in dataclasses.fields(cfg_cls)]
+  for key in overrides:
+    if key not in allowed:
+      raise ValueError(f"unknown {name} parameter {key!r}; allowed: "
+                       f"{', '.join(allowed)}")
+  return env_cls(trajectory, cfg_cls(**overrides))
+
+
+__all__ = ["make", "config_class", "TRAJECTORIES", "TRAINING_TRAJECTORIES",
+           "TrayBalance", "TrayBalanceConfig", "TrayState"]

@@ -1,0 +1,378 @@
+"""Evaluate trained checkpoints on seen and unseen target paths and under disturbances.
+
+    python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N]
+        [--trajectories ellipse,s_curve,square,triangle] [--episodes 100]
+        [--disturbance 0,5,10,20,40] [--video] [--out DIR]
+
+Every evaluation is one compiled, vmapped program per trajectory family: all episodes at once,
+the deterministic policy (the actor's mean), and fixed evaluation seeds, so two evaluations of
+the same checkpoint agree exactly. Normalized rewards are an episode's sum of per-step reward
+divided by T, so steps lost to an early termination count as zero.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+
+EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
+TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")
+
+
+class EvalError(ValueError):
+    pass
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--run", action="append", required=True, help="run folder (repeat to compare runs)")
+    p.add_argument("--step", type=int, default=None, help="checkpoint step (default: the latest)")
+    p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle")
+    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--disturbance", default="0,5,10,20,40",
+                   help="disturbance magnitudes for the robustness sweep, on each run's training path; '' to skip")
+    p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
+    p.add_argument("--out", default=None, help="output folder (default: <run>/eval-<step>, or evals/<a>-vs-<b>)")
+    p.add_argument("--no-progress", action="store_true")
+    return p.parse_args(argv)
+
+
+@dataclass
+class LoadedRun:
+    name: str
+    path: str
+    cfg: Any
+    step: int
+    actor: Any
+    policy: Callable  # (actor_params, obs, key=None) -> actions
+
+
+def _parse_list(text: str, kind, what: str) -> list:
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    try:
+        return [kind(t) for t in items]
+    except ValueError:
+        raise EvalError(f"--{what}: cannot read {text!r}; expected comma-separated values such as 0,5,10") from None
+
+
+def validate_args(args) -> tuple[list[str], list[float]]:
+    import envs
+
+    trajectories = _parse_list(args.trajectories, str, "trajectories")
+    bad = [t for t in trajectories if t not in envs.TRAJECTORIES]
+    if bad or not trajectories:
+        raise EvalError(f"--trajectories: unknown {', '.join(bad) or '(none given)'}; choose from {', '.join(envs.TRAJECTORIES)}")
+    if args.episodes <= 0:
+        raise EvalError(f"--episodes: must be > 0, got {args.episodes}")
+    mags = _parse_list(args.disturbance, float, "disturbance")
+    if any(m < 0 for m in mags):
+        raise EvalError(f"--disturbance: magnitudes must be >= 0, got {args.disturbance}")
+    for run in args.run:
+        if not os.path.isfile(os.path.join(run, "config.yaml")):
+            raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
+        if not os.path.isdir(os.path.join(run, "checkpoints")):
+            raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
+    return trajectories, mags
+
+
+def load_run(path: str, step: int | None) -> LoadedRun:
+    """Reads the run's config and only the actor part of its checkpoint."""
+    import jax
+    import yaml
+
+    import envs
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.checkpoint import Checkpointer
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    with open(os.path.join(path, "config.yaml")) as f:
+        raw = yaml.safe_load(f)
+    raw.pop("sweep", None)
+    cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
+    ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
+    steps = ckpt.steps()
+    if not steps:
+        raise EvalError(f"--run {path}: no finished checkpoint in {path}/checkpoints")
+    if step is None:
+        step = steps[-1]
+    elif step not in steps:
+        raise EvalError(f"--step {step}: {path} has no checkpoint at that step; it has {', '.join(map(str, steps))}")
+    env = envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
+    trainer = make_trainer(cfg, env)
+    abstract = trainer.actor_params(jax.eval_shape(trainer.init, jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo)))
+    try:
+        actor, _ = ckpt.restore_actor(step, abstract)
+    except Exception as e:
+        raise EvalError(
+            f"--run {path}: the actor in checkpoint {step} does not match the shapes of its config.yaml "
+            f"({type(e).__name__}: {str(e)[:300]}); was config.yaml edited after training?"
+        ) from None
+    _check_shapes(actor, abstract, path, step)
+    ckpt.close()
+    name = os.path.basename(os.path.normpath(path))
+    return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy)
+
+
+def _check_shapes(actor, abstract, path, step) -> None:
+    import jax
+
+    got = [np.shape(x) for x in jax.tree.leaves(actor)]
+    want = [tuple(x.shape) for x in jax.tree.leaves(abstract)]
+    if got != want:
+        raise EvalError(f"--run {path}: checkpoint {step} holds actor shapes {got}, but its config.yaml needs {want}")
+
+
+def make_env(cfg, trajectory: str):
+    import envs
+
+    return envs.make(cfg.env.name, trajectory=trajectory, **dict(cfg.env.params))
+
+
+# --------------------------------------------------------------------------- the compiled evaluation
+
+
+def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SEED,
+                    disturbance: list[float] | None = None, return_states: bool = False) -> dict:
+    """All episodes (times every disturbance magnitude) of one trajectory family in one program.
+
+    policy_fn(obs (copies, obs_size)) -> actions (copies, action_size), deterministic.
+    Returns per-episode numpy arrays: normalized target/lift reward, on-target ratio, length,
+    termination flags; with `disturbance`, arrays have a leading magnitude axis.
+    """
+    import jax
+    import jax.numpy as jnp
+
+    from cmsac_jax.acting import rollout
+
+    mags = [0.0] if disturbance is None else list(disturbance)
+    T = env.episode_length
+
+    def program(key):
+        keys = jax.random.split(key, episodes)
+        states = jax.vmap(env.reset)(keys)
+        # the same episodes at every magnitude: tile, then overwrite the disturbance scale
+        states = jax.tree.map(lambda x: jnp.concatenate([x] * len(mags)), states)
+        scale = jnp.repeat(jnp.asarray(mags, jnp.float32), episodes)
+        info = dict(states.info, disturbance_scale=scale)
+        states = states.replace(info=info)
+        res = rollout(env, lambda obs, k: policy_fn(obs), states, T, jax.random.fold_in(key, 1), return_states)
+        out = {
+            "target_reward": res.metric_sums["r_target"] / T,
+            "lift_reward": res.metric_sums["r_lift"] / T,
+            "on_target_ratio": res.metric_sums["on_target"] / T,
+            "length": res.length,
+            "truncated": res.metric_sums["truncated"],
+            **{t: res.metric_sums[t] for t in TERMINATIONS},
+        }
+        out = {k: v.reshape(len(mags), episodes) for k, v in out.items()}
+        return out, (res.states if return_states else None)
+
+    out, states = jax.jit(program)(jax.random.PRNGKey(seed))
+    out = {k: np.asarray(v) for k, v in jax.device_get(out).items()}
+    if disturbance is None:
+        out = {k: v[0] for k, v in out.items()}
+    if return_states:
+        out["_states"] = states
+    return out
+
+
+def summarize(per_episode: dict) -> dict:
+    length = per_episode["length"]
+    return {
+        "target_reward_mean": float(np.mean(per_episode["target_reward"])),
+        "target_reward_std": float(np.std(per_episode["target_reward"])),
+        "lift_reward_mean": float(np.mean(per_episode["lift_reward"])),
+        "lift_reward_std": float(np.std(per_episode["lift_reward"])),
+        "on_target_ratio_mean": float(np.mean(per_episode["on_target_ratio"])),
+        "on_target_ratio_std": float(np.std(per_episode["on_target_ratio"])),
+        "on_target_ratio": [float(x) for x in per_episode["on_target_ratio"]],
+        "episode_length_mean": float(np.mean(length)),
+        "episodes": int(length.shape[0]),
+        "terminations": {t[len("term_"):]: int(np.sum(per_episode[t] > 0)) for t in TERMINATIONS}
+        | {"truncated": int(np.sum(per_episode["truncated"] > 0))},
+    }
+
+
+# --------------------------------------------------------------------------- outputs
+
+
+def write_markdown(result: dict, path: str) -> None:
+    lines = ["# Evaluation", ""]
+    runs = result["runs"]
+    lines += ["| run | step | training path | algo |", "|---|---|---|---|"]
+    for name, r in runs.items():
+        lines.append(f"| {name} | {r['step']} | {r['trained_on']} | {r['algo']} |")
+    lines += ["", "## Per trajectory (mean ± std over episodes; rewards are sum r / T)", "",
+              "| trajectory | run | target reward | lift reward | on-target ratio | episode length | terminations |",
+              "|---|---|---|---|---|---|---|"]
+    trajs = list(next(iter(runs.values()))["trajectories"])
+    for t in trajs:
+        for name, r in runs.items():
+            s = r["trajectories"][t]
+            term = ", ".join(f"{k} {v}" for k, v in s["terminations"].items() if v)
+            lines.append(
+                f"| {t} | {name} | {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f} | "
+                f"{s['lift_reward_mean']:.3f} ± {s['lift_reward_std']:.3f} | "
+                f"{s['on_target_ratio_mean']:.3f} ± {s['on_target_ratio_std']:.3f} | "
+                f"{s['episode_length_mean']:.1f} | {term or '-'} |")
+    if any(r["robustness"] for r in runs.values()):
+        lines += ["", "## Robustness (target reward under disturbance, on each run's training path)", "",
+                  "| magnitude | " + " | ".join(runs) + " |", "|---" * (1 + len(runs)) + "|"]
+        mags = [e["magnitude"] for e in next(iter(runs.values()))["robustness"]]
+        for i, m in enumerate(mags):
+            cells = [f"{r['robustness'][i]['target_reward_mean']:.3f} ± {r['robustness'][i]['target_reward_std']:.3f}"
+                     for r in runs.values()]
+            lines.append(f"| {m:g} | " + " | ".join(cells) + " |")
+    if result.get("videos"):
+        lines += ["", "## Videos", ""] + [f"- {v}" for v in result["videos"]]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from cmsac_jax.runner import plot_learning_curves
+
+    files = []
+    runs = result["runs"]
+    trajs = list(next(iter(runs.values()))["trajectories"])
+    fig, axes = plt.subplots(1, len(trajs), figsize=(4 * len(trajs), 3.2), squeeze=False)
+    bins = np.linspace(0, 1, 21)
+    for ax, t in zip(axes[0], trajs):
+        for name, r in runs.items():
+            ax.hist(r["trajectories"][t]["on_target_ratio"], bins=bins, alpha=0.55, label=name)
+        ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
+        ax.set_xlabel("on-target ratio")
+        ax.set_ylabel("episodes")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    files.append(os.path.join(out, "on_target_hist.png"))
+    fig.savefig(files[-1], dpi=110)
+    plt.close(fig)
+
+    if any(r["robustness"] for r in runs.values()):
+        fig, ax = plt.subplots(figsize=(5, 3.4))
+        for name, r in runs.items():
+            m = np.array([e["magnitude"] for e in r["robustness"]])
+            mu = np.array([e["target_reward_mean"] for e in r["robustness"]])
+            sd = np.array([e["target_reward_std"] for e in r["robustness"]])
+            ax.plot(m, mu, marker="o", label=f"{name} ({r['trained_on']})")
+            ax.fill_between(m, mu - sd, mu + sd, alpha=0.2)
+        ax.set_xlabel("disturbance magnitude")
+        ax.set_ylabel("normalized target reward")
+        ax.set_title("robustness", fontsize=9)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        files.append(os.path.join(out, "robustness.png"))
+        fig.savefig(files[-1], dpi=110)
+        plt.close(fig)
+
+    if any(metrics.values()):
+        files.append(os.path.join(out, "learning_curves.png"))
+        plot_learning_curves(metrics, files[-1])
+    return files
+
+
+def write_video(env, states, path: str, fps: int = 50) -> str:
+    """Renders copy 0's episode; raises RuntimeError with an install hint where GL is missing."""
+    import imageio.v2 as imageio
+
+    from envs.rendering import render
+
+    frames = render(env, states)
+    with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as w:
+        for fr in frames:
+            w.append_data(fr)
+    return path
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        trajectories, mags = validate_args(args)
+        out = args.out
+        if out is None:
+            if len(args.run) == 1:
+                out = os.path.join(args.run[0], "eval" if args.step is None else f"eval-{args.step}")
+            else:
+                out = os.path.join("evals", "-vs-".join(os.path.basename(os.path.normpath(r)) for r in args.run))
+        if os.path.exists(out):
+            raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")
+        runs = [load_run(r, args.step) for r in args.run]
+        names = [r.name for r in runs]
+        if len(set(names)) != len(names):
+            for i, r in enumerate(runs):
+                r.name = f"{i}:{r.name}"
+    except EvalError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return run_evaluation(runs, trajectories, mags, args.episodes, out, args.video, not args.no_progress)
+
+
+def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video, progress=True) -> int:
+    import jax
+    from tqdm import tqdm
+
+    from cmsac_jax.runner import read_metrics
+
+    os.makedirs(out)
+    tasks = len(runs) * (len(trajectories) + (1 if mags else 0))
+    bar = tqdm(total=tasks, desc="evaluating", file=sys.stderr, disable=not progress)
+    result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
+    video_note = None
+    for run in runs:
+        entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": run.cfg.env.trajectory,
+                 "trajectories": {}, "robustness": []}
+        policy = lambda obs, run=run: run.policy(run.actor, obs)
+        for t in trajectories:
+            bar.set_postfix_str(f"{run.name}: {t}")
+            env = make_env(run.cfg, t)
+            per = evaluate_policy(env, policy, episodes, return_states=video)
+            entry["trajectories"][t] = summarize(per)
+            if video and video_note is None:
+                try:
+                    path = os.path.join(out, f"{run.name}-{t}.mp4")
+                    write_video(env, per["_states"], path)
+                    result["videos"].append(os.path.basename(path))
+                except (RuntimeError, ImportError) as e:
+                    video_note = f"video skipped: {e}"
+                    print(video_note, file=sys.stderr)
+            bar.update(1)
+        if mags:
+            bar.set_postfix_str(f"{run.name}: robustness")
+            env = make_env(run.cfg, run.cfg.env.trajectory)
+            per = evaluate_policy(env, policy, episodes, disturbance=mags)
+            for i, m in enumerate(mags):
+                tr = per["target_reward"][i]
+                entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),
+                                            "target_reward_std": float(np.std(tr))})
+            bar.update(1)
+        result["runs"][run.name] = entry
+    bar.close()
+    if video_note:
+        result["video_skipped"] = video_note
+    with open(os.path.join(out, "eval.json"), "w") as f:
+        json.dump(result, f, indent=2)
+    write_markdown(result, os.path.join(out, "eval.md"))
+    metrics = {r.name: read_metrics(os.path.join(r.path, "metrics.jsonl")) for r in runs}
+    plot_results(result, metrics, out)
+    print(f"wrote {out}/eval.json and eval.md")
+    for name, r in result["runs"].items():
+        for t, s in r["trajectories"].items():
+            print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "
+                  f"lift {s['lift_reward_mean']:.3f}, on-target {s['on_target_ratio_mean']:.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
