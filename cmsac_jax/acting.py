@@ -19,12 +19,13 @@ class RolloutResult:
     phase_returns: jax.Array  # (num_copies, num_phases) sum_t r_k over alive steps
     metric_sums: dict  # name -> (num_copies,) sum_t metric over alive steps
     length: jax.Array  # int32 (num_copies,) steps before (and including) termination
-    terminated: jax.Array  # bool (num_copies,) the episode ended before num_steps
+    done: jax.Array  # bool (num_copies,) the episode ended (termination or truncation) within num_steps
+    terminated: jax.Array  # bool (num_copies,) it ended by termination (not truncation)
     alive: jax.Array  # float (num_steps, num_copies) 1.0 where the step counted
     states: Optional[State] = None  # copy 0's env state after every step, leaves (num_steps, ...)
 
 
-def _where_tree(cond: jax.Array, a, b):
+def where_copies(cond: jax.Array, a, b):
     """Leafwise where with a per-copy condition broadcast over trailing axes."""
 
     def pick(x, y):
@@ -53,29 +54,31 @@ def rollout(
     num_phases = reset_states.info["phase_rewards"].shape[-1]
 
     def body(carry, step_key):
-        state, alive, returns, metric_sums, length = carry
+        state, alive, terminated, returns, metric_sums, length = carry
         action = policy_fn(state.obs, step_key)
         stepped = jax.vmap(env.step)(state, action)
         count = alive > 0
         returns = returns + jnp.where(count[:, None], stepped.info["phase_rewards"], 0.0)
         metric_sums = {k: metric_sums[k] + jnp.where(count, v, 0.0) for k, v in stepped.metrics.items()}
         length = length + count.astype(jnp.int32)
+        terminated = terminated | (count & (stepped.done > 0) & (stepped.info["truncation"] == 0))
         still_alive = alive * (1.0 - stepped.done)
-        next_state = _where_tree(still_alive > 0, stepped, state)
+        next_state = where_copies(still_alive > 0, stepped, state)
         copy0 = jax.tree.map(lambda x: x[0], stepped) if return_states else None
-        return (next_state, still_alive, returns, metric_sums, length), (alive, copy0)
+        return (next_state, still_alive, terminated, returns, metric_sums, length), (alive, copy0)
 
     init = (
         reset_states,
         jnp.ones((num_copies,), jnp.float32),
+        jnp.zeros((num_copies,), bool),
         jnp.zeros((num_copies, num_phases), jnp.float32),
         {k: jnp.zeros((num_copies,), jnp.float32) for k in reset_states.metrics},
         jnp.zeros((num_copies,), jnp.int32),
     )
-    (_, final_alive, returns, metric_sums, length), (alive, states) = jax.lax.scan(
+    (_, final_alive, terminated, returns, metric_sums, length), (alive, states) = jax.lax.scan(
         body, init, jax.random.split(key, num_steps)
     )
     return RolloutResult(
         phase_returns=returns, metric_sums=metric_sums, length=length,
-        terminated=final_alive == 0, alive=alive, states=states,
+        done=final_alive == 0, terminated=terminated, alive=alive, states=states,
     )

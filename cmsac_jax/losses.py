@@ -19,6 +19,31 @@ def _row_weights(batch: Transition) -> jax.Array:
     return batch.valid / jnp.maximum(jnp.sum(batch.valid), 1.0)
 
 
+def critic_target(
+    nets: Networks,
+    target_critic_params: Params,
+    actor_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    rewards: jax.Array,
+    gamma: jax.Array,
+    key: jax.Array,
+) -> jax.Array:
+    """Eq. 3 per agent and phase: y_{i,k} = r_k + gamma (1 - terminated) (min_j Q^target_{i,k,j}(s', a')
+    - alpha_i log pi_i(a'_i | s'_i)), a' sampled from every agent's current policy.
+
+    Truncated transitions carry terminated = 0, so they bootstrap; terminations do not.
+    rewards: `(B, P)`. Returns `(A, P, B)`, gradients stopped.
+    """
+    next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
+    next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
+    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
+    alpha = jnp.exp(log_alpha)  # (A,)
+    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * next_log_prob[:, None, :]  # (A, P, B)
+    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
+    return jax.lax.stop_gradient(target)
+
+
 def critic_loss(
     critic_params: Params,
     nets: Networks,
@@ -36,20 +61,11 @@ def critic_loss(
     rewards: `(B, P)` learner rewards (the env's phase rewards, or the MSAC combination).
     phase_mask: `(A, P)` 1.0 where that agent's phase critics are trained this step ("selected":
     a one-hot of the selected phase; "all": ones); a mask keeps the shapes static.
-    The target y_{i,k} = r_k + gamma (1 - terminated) (min_j Q^target_{i,k,j}(s', a') -
-    alpha_i log pi_i(a'_i | s'_i)), with a' sampled from every agent's current policy.
-    Truncated transitions have terminated = 0, so they bootstrap.
+    The targets come from `critic_target`.
     Returns the loss (summed over agents, phases and twins; each critic's gradient is its own)
     and aux metrics.
     """
-    next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
-    next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
-    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
-    alpha = jnp.exp(log_alpha)  # (A,)
-    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * next_log_prob[:, None, :]  # (A, P, B)
-    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
-    target = jax.lax.stop_gradient(target)
-
+    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key)
     q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
     sq_err = jnp.square(q - target[:, :, None, :])
     per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)

@@ -18,6 +18,7 @@ import dataclasses
 import json
 import math
 import os
+import signal
 import sys
 import time
 from typing import Any, Callable, Mapping, Sequence
@@ -29,6 +30,9 @@ from cmsac_jax import config as config_lib
 from cmsac_jax.checkpoint import Checkpointer
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
+# Crash injection for the resume tests: SIGKILL this process once the metrics line of this env
+# step is written (and its checkpoint, if it is a checkpoint step), as a kill -9 would.
+KILL_AT_ENV_VAR = "CMSAC_KILL_AT_STEP"
 
 
 class RunError(RuntimeError):
@@ -291,6 +295,8 @@ def train_runs(
                 else:
                     root_ckpt.save(env_steps, state, actors, meta)
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
+            if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
+                os.kill(os.getpid(), signal.SIGKILL)
     finally:
         bar.close()
         for c in {id(c): c for c in [root_ckpt, *run_ckpts]}.values():

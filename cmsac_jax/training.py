@@ -7,6 +7,12 @@ sees the state between chunks. MSAC and C-MSAC share all of it: MSAC is the lear
 critic set (P = 1) trained on sum_k msac_weights[k] r_k + msac_bias, and no phase selection.
 
 Shapes: N = train.num_envs, A = num_agents, P = learner phases, K = env phases, B = batch.
+
+`run_chunk` metrics (scalars; update metrics are means over the chunk's updates, NaN if none):
+loss/critic, loss/actor, loss/alpha, q/mean, entropy, alpha/agent{i}, J/phase{k} (mean over
+agents), phase_fraction/phase{k} (share of agent-updates that selected phase k),
+threshold/phase{k} (constraint phases only), train/return_phase{k} (mean over episodes completed
+in the chunk of sum_t r_k / T; NaN if none), train/episodes, env_steps, updates (totals so far).
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from brax.envs.base import Env, State
 from flax import struct
 
 from cmsac_jax import losses
-from cmsac_jax.acting import _where_tree, rollout
+from cmsac_jax.acting import where_copies, rollout
 from cmsac_jax.config import Config
 from cmsac_jax.hyperparams import Hyperparams
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
@@ -63,6 +69,7 @@ class Trainer:
     run_chunk: Callable[[TrainState], tuple[TrainState, dict]]
     evaluate: Callable[[TrainState, jax.Array], dict]
     policy: Callable[..., jax.Array]
+    actor_params: Callable[[TrainState], Params]  # the part of the state evaluation needs
     nets: Networks
     num_phases: int  # learner phases P (1 for MSAC)
 
@@ -145,8 +152,8 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
         # Phases left out of this update keep their parameters AND their Adam state.
-        critic_params = _where_tree(phase_mask > 0, critic_params, learner.critic_params)
-        critic_opt = _where_tree(phase_mask > 0, critic_opt, learner.critic_opt_state)
+        critic_params = where_copies(phase_mask > 0, critic_params, learner.critic_params)
+        critic_opt = where_copies(phase_mask > 0, critic_opt, learner.critic_opt_state)
 
         (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
             learner.actor_params, nets, critic_params, learner.log_alpha, batch, phase, k_actor
@@ -221,7 +228,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         episode_return = jnp.where(done[:, None], 0.0, episode_return)
         episode_length = jnp.where(done, 0, episode_length)
         fresh = jax.vmap(env.reset)(jax.random.split(k_reset, train.num_envs))
-        env_state = _where_tree(done, fresh, stepped)
+        env_state = where_copies(done, fresh, stepped)
 
         do_update = env_steps >= train.learning_starts
         _, metric_shapes = jax.eval_shape(learn, state.learner, replay, k_learn, hp)
@@ -269,6 +276,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         run_chunk=jax.jit(chunk, donate_argnums=0),
         evaluate=jax.jit(evaluate),
         policy=policy,
+        actor_params=lambda state: state.learner.actor_params,
         nets=nets,
         num_phases=num_phases,
     )

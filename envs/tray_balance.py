@@ -114,6 +114,8 @@ class TrayState:
   arm_qpos: jax.Array    # (28,) arm joint angles, driven by IK
   path_params: jax.Array  # per-episode trajectory parameters
   target: jax.Array      # (3,) current target, tray frame
+  steps: jax.Array       # () float32 control steps since reset; the target's
+                         # phase is steps / T. info["steps"] mirrors it.
 
 
 def _canonical(q: jax.Array) -> jax.Array:
@@ -165,7 +167,8 @@ class TrayBalance(Env):
         trajectory, jax.random.PRNGKey(0), cfg.ellipse_axis_min,
         cfg.ellipse_axis_max)
     self._fallback = TrayState(self._data0, self._arm_qpos0, params0,
-                               self._target_local(params0, 0.0))
+                               self._target_local(params0, 0.0),
+                               jnp.zeros((), jnp.float32))
     self._agent_obs_size = int(self._agent_obs(self._fallback).shape[-1])
 
   # -- sizes ------------------------------------------------------------------
@@ -334,9 +337,9 @@ class TrayBalance(Env):
     params = trajectories.sample_params(
         self.trajectory, k_path, self.config.ellipse_axis_min,
         self.config.ellipse_axis_max)
-    ps = TrayState(data, self._arm_qpos0, params,
-                   self._target_local(params, 0.0))
     zero = jnp.zeros((), jnp.float32)
+    ps = TrayState(data, self._arm_qpos0, params,
+                   self._target_local(params, 0.0), zero)
     info = dict(
         steps=zero, truncation=zero, discard=zero,
         phase_rewards=jnp.zeros((self.num_phases,), jnp.float32),
@@ -350,7 +353,7 @@ class TrayBalance(Env):
     cfg = self.config
     ps: TrayState = state.pipeline_state
     info = dict(state.info)
-    steps = info["steps"]
+    steps = ps.steps
 
     # Actions: (num_agents, 6) -> one 3-D force per anchor, in anchor order.
     act = jnp.clip(jnp.reshape(action, (self.num_agents * 2, 3)), -1.0, 1.0)
@@ -362,7 +365,7 @@ class TrayBalance(Env):
     arm_qpos = self.follow_anchors(ps.arm_qpos, data.qpos)
     steps = steps + 1
     new = TrayState(data, arm_qpos, ps.path_params,
-                    self._target_local(ps.path_params, steps))
+                    self._target_local(ps.path_params, steps), steps)
 
     # A non-finite copy is terminated and replaced by the last finite state
     # (or the nominal start); its obs/reward are never non-finite.
@@ -392,9 +395,13 @@ class TrayBalance(Env):
         ik_residual_rot=jnp.where(finite, jnp.max(res_rot), 0.0),
         term_nonfinite=f32(nonfinite), truncated=f32(truncated),
         **{k: f32(v) * keep for k, v in terms.items()})
-    info.update(
-        steps=steps, truncation=f32(truncated), discard=f32(nonfinite),
-        phase_rewards=self.team_rewards(r) * keep, rng=rng)
+    info.update(truncation=f32(truncated), discard=f32(nonfinite),
+                phase_rewards=self.team_rewards(r) * keep, rng=rng)
+    # brax's EpisodeWrapper (which marks its states with "episode_done") adds
+    # one to info["steps"] after this step itself; counting here as well would
+    # advance it twice.
+    if "episode_done" not in info:
+      info["steps"] = steps
     done = f32(terminated | truncated)
     return state.replace(pipeline_state=new, obs=obs,
                          reward=metrics["r_msac"], done=done, metrics=metrics,

@@ -8,3 +8,26 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", os.path.join(ROOT, ".pytest_cache", "jax"))
 os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
+
+import subprocess
+import sys
+
+import pytest
+
+
+def run_cli(*args, env=None, check=False, timeout=600):
+    """Runs a repo command (train.py / evaluate.py) as a user would, returning the process."""
+    full_env = dict(os.environ, **(env or {}))
+    proc = subprocess.run([sys.executable, *args], cwd=ROOT, env=full_env, capture_output=True, text=True,
+                          timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{args} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}")
+    return proc
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory):
+    """One `python train.py --config configs/smoke.yaml` run, shared by the train and evaluate tests."""
+    out = tmp_path_factory.mktemp("runs") / "smoke"
+    proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress", check=True)
+    return out, proc

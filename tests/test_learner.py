@@ -1,0 +1,142 @@
+"""The compiled trainer: counters, metrics, replay contents, vmapped sweeps, rollouts."""
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from cmsac_jax import Hyperparams, make_trainer, rollout
+from cmsac_jax.config import AlgoConfig, Config, TrainConfig
+from cmsac_jax.toy import ToyLiftTilt
+
+ENV = ToyLiftTilt(episode_length=16, terminate_below=-0.5)
+CFG = Config(
+    algo=AlgoConfig(hidden_sizes=(16, 16), batch_size=32, num_init_states=8),
+    train=TrainConfig(num_envs=4, learning_starts=32, buffer_capacity=256, chunk_iterations=20,
+                      updates_per_step=2, eval_episodes=4),
+)
+
+
+@pytest.fixture(scope="module")
+def trainer():
+    return make_trainer(CFG, ENV)
+
+
+@pytest.fixture(scope="module")
+def hp():
+    return Hyperparams.from_config(CFG.algo)
+
+
+@pytest.fixture(scope="module")
+def one_chunk(trainer, hp):
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    return trainer.run_chunk(state)
+
+
+def test_state_holds_only_arrays_with_stacked_agent_and_phase_axes(trainer, hp):
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    leaves = jax.tree.leaves(state)
+    assert all(isinstance(x, jax.Array) for x in leaves)
+    assert state.rng.dtype == jnp.uint32
+    for leaf in jax.tree.leaves(state.learner.critic_params):
+        assert leaf.shape[:3] == (2, 2, 2)
+    for leaf in jax.tree.leaves(state.learner.actor_params):
+        assert leaf.shape[0] == 2
+    assert state.learner.log_alpha.shape == (2,)
+
+
+def test_chunk_counters_and_metric_keys(one_chunk):
+    _, metrics = one_chunk
+    assert int(metrics["env_steps"]) == 20 * 4
+    # Updates start once 32 transitions exist: iterations 8..20, 2 updates each.
+    assert int(metrics["updates"]) == 13 * 2
+    for key in ("loss/critic", "loss/actor", "loss/alpha", "alpha/agent0", "alpha/agent1", "J/phase0", "J/phase1",
+                "threshold/phase0", "phase_fraction/phase0", "phase_fraction/phase1", "train/return_phase0",
+                "train/return_phase1", "train/episodes"):
+        assert key in metrics, key
+        assert np.isfinite(metrics[key]) or key.startswith("train/return"), key
+    np.testing.assert_allclose(metrics["phase_fraction/phase0"] + metrics["phase_fraction/phase1"], 1.0, rtol=1e-6)
+    np.testing.assert_allclose(metrics["threshold/phase0"], 0.9 * (1 - 0.99**16) / 0.01, rtol=1e-5)
+
+
+def test_replay_marks_terminations_but_not_truncations(one_chunk):
+    state, _ = one_chunk
+    data = state.replay.data
+    lift = np.asarray(data.action).mean(axis=1)
+    terminated = np.asarray(data.terminated)[: int(state.replay.size)]
+    np.testing.assert_array_equal(terminated, (lift < -0.5)[: terminated.size].astype(np.float32))
+    assert terminated.sum() > 0
+    # Copies that survive 16 steps truncate: their last transitions are stored with terminated = 0.
+    assert np.all(terminated[15 * 4:16 * 4][lift[15 * 4:16 * 4] >= -0.5] == 0)
+
+
+def test_no_recompilation_on_second_chunk(trainer, hp):
+    state = trainer.init(jax.random.PRNGKey(1), hp)
+    state, _ = trainer.run_chunk(state)
+    before = trainer.run_chunk._cache_size()
+    state, _ = trainer.run_chunk(state)
+    assert trainer.run_chunk._cache_size() == before == 1
+
+
+def test_vmap_over_hparams_matches_unbatched(trainer, hp):
+    settings = [hp, hp.replace_values(actor_lr=1e-3, critic_lr=1e-3, gamma=0.9, tau=0.05, init_alpha=0.3)]
+    keys = jnp.stack([jax.random.PRNGKey(2), jax.random.PRNGKey(3)])
+    batched_hp = jax.tree.map(lambda *x: jnp.stack(x), *settings)
+    batched = jax.jit(jax.vmap(trainer.init))(keys, batched_hp)
+    batched, batched_metrics = jax.jit(jax.vmap(trainer.chunk))(batched)
+    for i, setting in enumerate(settings):
+        state, metrics = trainer.run_chunk(trainer.init(keys[i], setting))
+        np.testing.assert_allclose(batched_metrics["loss/critic"][i], metrics["loss/critic"], rtol=1e-4, atol=1e-5)
+        for a, b in zip(jax.tree.leaves(jax.tree.map(lambda x: x[i], batched.learner)), jax.tree.leaves(state.learner)):
+            np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-5)
+        np.testing.assert_allclose(batched.replay.data.action[i], state.replay.data.action, rtol=1e-4, atol=1e-5)
+
+
+def test_policy_shapes_and_determinism(trainer, hp):
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    obs = jnp.zeros((3, 5, ENV.observation_size))
+    det = trainer.policy(state.learner.actor_params, obs)
+    assert det.shape == (3, 5, ENV.action_size)
+    np.testing.assert_array_equal(det, trainer.policy(state.learner.actor_params, obs))
+    sampled = trainer.policy(state.learner.actor_params, obs, jax.random.PRNGKey(0))
+    assert sampled.shape == det.shape and np.all(np.abs(sampled) <= 1)
+
+
+def test_evaluate_reports_phase_returns_and_metrics(trainer, hp):
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    out = trainer.evaluate(state, jax.random.PRNGKey(1))
+    assert set(out) == {"eval/return_phase0", "eval/return_phase1", "eval/lift", "eval/tilt", "eval/episode_length"}
+    assert float(out["eval/episode_length"]) == 16.0  # a fresh policy acts near 0: never drops
+
+
+def test_rollout_counts_steps_after_termination_as_zero():
+    env = ENV
+    reset = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 3))
+    # Copy 0 drops at once (lift -1), copies 1-2 hold lift 0.8 for the whole episode.
+    policy = lambda obs, key: jnp.array([[-1.0, -1.0], [0.8, 0.8], [0.8, 0.8]])
+    result = jax.jit(lambda s, k: rollout(env, policy, s, 16, k, return_states=True))(reset, jax.random.PRNGKey(1))
+    np.testing.assert_array_equal(result.length, [1, 16, 16])
+    np.testing.assert_array_equal(result.terminated, [True, False, False])
+    np.testing.assert_array_equal(result.done, [True, True, True])  # copies 1-2 truncate at T
+    r_drop = np.exp(-4 * 1.8**2)
+    np.testing.assert_allclose(result.phase_returns[:, 0], [r_drop, 16.0, 16.0], rtol=1e-5)
+    np.testing.assert_allclose(result.metric_sums["lift"], [-1.0, 12.8, 12.8], rtol=1e-5)
+    assert result.alive.shape == (16, 3) and float(result.alive[1:, 0].sum()) == 0
+    assert result.states.obs.shape == (16, env.observation_size)
+
+
+def test_selected_critic_update_leaves_other_phases_untouched(hp):
+    cfg = Config(algo=dataclasses.replace(CFG.algo, critic_update="selected"), train=CFG.train)
+    trainer = make_trainer(cfg, ENV)
+    init = trainer.init(jax.random.PRNGKey(4), hp)
+    initial_critics = jax.tree.map(np.asarray, init.learner.critic_params)
+    state, metrics = trainer.run_chunk(init)
+    # Fresh critics estimate J ~ 0 < d, so every update selects the constraint phase 0.
+    assert float(metrics["phase_fraction/phase0"]) == 1.0
+    counts = np.asarray(state.learner.critic_opt_state.count)  # (A, P)
+    np.testing.assert_array_equal(counts, [[26, 0], [26, 0]])
+    for before, after in zip(jax.tree.leaves(initial_critics), jax.tree.leaves(state.learner.critic_params)):
+        np.testing.assert_array_equal(before[:, 1], after[:, 1])
+        assert not np.array_equal(before[:, 0], after[:, 0])

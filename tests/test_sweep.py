@@ -1,0 +1,88 @@
+"""Sweeps: every grid point in one vmapped program, equal to the same run trained alone."""
+
+import json
+
+import jax
+import numpy as np
+import pytest
+
+from cmsac_jax import config as config_lib
+from cmsac_jax.config import ConfigError
+from cmsac_jax.runner import train_run
+from cmsac_jax.sweep import check_sweep, grid, plan_memory, train_sweep
+from cmsac_jax.toy import ToyLiftTilt
+from cmsac_jax.training import Hyperparams, make_trainer
+
+TINY = [
+    "algo.hidden_sizes=[16,16]", "algo.batch_size=32", "algo.num_init_states=8",
+    "train.num_envs=8", "train.total_env_steps=640", "train.learning_starts=64", "train.buffer_capacity=1024",
+    "train.chunk_iterations=20", "train.eval_every=320", "train.eval_episodes=4", "train.checkpoint_every=320",
+    "train.seed=5",
+]
+LRS = [1e-4, 3e-4, 1e-3]
+
+
+@pytest.fixture(scope="module")
+def sweep_result(tmp_path_factory):
+    cfg = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}"])
+    out = tmp_path_factory.mktemp("sweep") / "lr"
+    return cfg, out, train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config,
+                                 progress=False, plot=False)
+
+
+def test_grid_combines_axes():
+    cfg = config_lib.load(None, TINY + ["sweep.seed=[0,1]", "sweep.algo.tau=[0.01,0.02,0.03]"])
+    points = grid(cfg)
+    assert len(points) == 6
+    assert [p[1].train.seed for p in points] == [0, 0, 0, 1, 1, 1]
+    assert points[4][1].algo.tau == 0.02 and points[4][1].sweep.axes == {}
+
+
+def test_each_sweep_run_matches_the_run_trained_alone(sweep_result, tmp_path):
+    cfg, out, result = sweep_result
+    for i, lr in enumerate(LRS):
+        alone_cfg = config_lib.load(None, TINY + [f"algo.actor_lr={lr}"])
+        alone = train_run(alone_cfg, ToyLiftTilt(), str(tmp_path / f"alone{i}"), make_trainer,
+                          Hyperparams.from_config, progress=False, plot=False)
+        trainer = make_trainer(alone_cfg, ToyLiftTilt())
+        got = trainer.actor_params(jax.tree.map(lambda x: x[i], result.state))
+        want = trainer.actor_params(alone.state)
+        for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-4, atol=1e-5)
+    a0 = jax.tree.leaves(trainer.actor_params(jax.tree.map(lambda x: x[0], result.state)))
+    a2 = jax.tree.leaves(trainer.actor_params(jax.tree.map(lambda x: x[2], result.state)))
+    assert any(not np.allclose(x, y) for x, y in zip(a0, a2)), "different learning rates must train differently"
+
+
+def test_sweep_writes_one_run_folder_and_entry_per_run(sweep_result):
+    cfg, out, result = sweep_result
+    summary = json.loads((out / "sweep.json").read_text())
+    assert summary["num_runs"] == 3 and len(summary["runs"]) == 3
+    assert sorted(e["settings"]["algo.actor_lr"] for e in summary["runs"]) == sorted(LRS)
+    key = summary["sorted_by"]
+    scores = [e["final"][key] for e in summary["runs"]]
+    assert scores == sorted(scores, reverse=True), "best first"
+    for i in range(3):
+        run = out / f"run-{i:03d}"
+        assert (run / "metrics.jsonl").is_file() and (run / "config.yaml").is_file()
+        assert config_lib.load(str(run / "config.yaml")).algo.actor_lr == LRS[i]
+    assert (out / "sweep.md").read_text().startswith("# Sweep: 3 runs")
+
+
+@pytest.mark.parametrize("key", ["algo.hidden_sizes", "train.num_envs", "train.updates_per_step", "algo.name",
+                                 "env.params.force_scale"])
+def test_sweep_over_a_shape_changing_key_is_refused(key):
+    cfg = config_lib.load(None, [f"sweep.{key}=[1,2]"])
+    with pytest.raises(ConfigError, match=f"sweep.{key}: cannot be swept"):
+        check_sweep(cfg)
+
+
+def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():
+    cfg = config_lib.load(None, TINY)
+    trainer = make_trainer(cfg, ToyLiftTilt())
+    abstract = jax.eval_shape(trainer.init, jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo))
+    lines = []
+    plan_memory(abstract, 1, available=2**40, log=lines.append)
+    assert lines and "memory plan" in lines[0]
+    with pytest.raises(ConfigError, match="biggest term is replay"):
+        plan_memory(abstract, 1000, available=2**20, log=lines.append)

@@ -1,0 +1,103 @@
+"""train.py end to end on configs/smoke.yaml: the run folder, refusal to overwrite, exact resume."""
+
+import json
+import os
+import shutil
+
+import pytest
+
+from conftest import run_cli
+from cmsac_jax.runner import KILL_AT_ENV_VAR, WALL_CLOCK_KEYS, read_metrics
+
+REQUIRED = ["env_steps", "episodes", "wall_s", "env_steps_per_s", "train/return_phase0", "train/return_phase1",
+            "eval/return_phase0", "eval/return_phase1", "eval/target_reward", "eval/lift_reward",
+            "eval/on_target_ratio", "J/phase0", "phase_fraction/phase0", "phase_fraction/phase1",
+            "alpha/agent0", "loss/critic", "loss/actor"]
+
+
+def _strip(rows):
+    return [{k: v for k, v in r.items() if k not in WALL_CLOCK_KEYS} for r in rows]
+
+
+def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
+    out, proc = smoke_run
+    for name in ("config.yaml", "metrics.jsonl", "summary.json", "learning_curve.png"):
+        assert (out / name).is_file(), name
+    rows = read_metrics(str(out / "metrics.jsonl"))
+    assert rows[-1]["env_steps"] == 1600
+    for key in REQUIRED:
+        assert key in rows[-1], key
+    assert os.path.getsize(out / "learning_curve.png") > 10_000
+    steps = sorted(int(d) for d in os.listdir(out / "checkpoints") if d.isdigit())
+    assert steps and steps[-1] == 1600
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["env_steps"] == 1600 and "eval/target_reward" in summary["final"]
+    assert "done:" in proc.stdout
+
+
+def test_existing_run_folder_is_refused(smoke_run):
+    out, _ = smoke_run
+    before = (out / "metrics.jsonl").read_text()
+    proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress")
+    assert proc.returncode == 2
+    assert "already exists and is never overwritten" in proc.stderr and "--resume" in proc.stderr
+    assert (out / "metrics.jsonl").read_text() == before
+
+
+def test_resume_is_exact(smoke_run, tmp_path):
+    """Killed (SIGKILL) after a non-checkpoint chunk, then resumed: same lines as an unbroken run."""
+    reference = _strip(read_metrics(str(smoke_run[0] / "metrics.jsonl")))
+    out = tmp_path / "killed"
+    # checkpoints at 800 and 1600 only; killed after 1200's line is written, so resume must drop it
+    args = ["train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress",
+            "--set", "train.checkpoint_every=800"]
+    proc = run_cli(*args, env={KILL_AT_ENV_VAR: "1200"})
+    assert proc.returncode == -9
+    assert read_metrics(str(out / "metrics.jsonl"))[-1]["env_steps"] == 1200
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
+    assert "resuming" in proc.stderr and "800" in proc.stderr
+    assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
+
+
+def test_resume_skips_a_damaged_checkpoint(smoke_run, tmp_path):
+    out = tmp_path / "damaged"
+    shutil.copytree(smoke_run[0], out)
+    latest = out / "checkpoints" / "1600" / "state"
+    for root, _, files in os.walk(latest):
+        for f in files:
+            p = os.path.join(root, f)
+            if os.path.getsize(p) > 0 and not f.startswith("_"):
+                with open(p, "r+b") as fh:
+                    fh.truncate(os.path.getsize(p) // 2)
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
+    assert "damaged" in proc.stderr and "resuming" in proc.stderr
+    reference = _strip(read_metrics(str(smoke_run[0] / "metrics.jsonl")))
+    assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
+
+
+def test_resume_with_other_shapes_is_refused(smoke_run, tmp_path):
+    out = tmp_path / "shapes"
+    shutil.copytree(smoke_run[0], out)
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", "--set", "algo.hidden_sizes=[16,16]")
+    assert proc.returncode == 2
+    assert "does not fit this config" in proc.stderr and "checkpoint has float32" in proc.stderr
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--set", "train.num_envs=lots"], "train.num_envs: expected an integer"),
+        (["--set", "algo.name=ppo"], "algo.name: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
+        (["--set", "env.trajectory=circle"], "env.trajectory: 'circle' is not a trajectory; choose one of"),
+        (["--set", "env.params.force_scal=5"], "env.params.force_scal: unknown key"),
+        (["--set", "sweep.algo.hidden_sizes=[[8],[16]]"], "sweep.algo.hidden_sizes: cannot be swept"),
+        (["--config", "configs/nope.yaml"], "does not exist"),
+        (["--resume"], "is not a run folder"),
+    ],
+)
+def test_bad_config_stops_before_compiling(args, message, tmp_path):
+    out = tmp_path / "never"
+    proc = run_cli("train.py", "--out", str(out), *args, "--no-progress", timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr
+    assert not out.exists()
