@@ -85,4 +85,4 @@ def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():
     plan_memory(abstract, 1, available=2**40, log=lines.append)
     assert lines and "memory plan" in lines[0]
     with pytest.raises(ConfigError, match="biggest term is replay"):
-        plan_memory(abstract, 1000, available=2**20, log=lines.append)
+        plan_memory(abstract, 1, available=2**10, log=lines.append)
