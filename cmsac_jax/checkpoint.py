@@ -14,8 +14,11 @@ fails to restore; `restore_latest` then falls back to the previous good step and
 
 from __future__ import annotations
 
+import math
 import os
+import shutil
 import sys
+import time
 from typing import Any
 
 import jax
@@ -25,6 +28,25 @@ import orbax.checkpoint as ocp
 
 class CheckpointError(RuntimeError):
     pass
+
+
+def _flat(tree: Any) -> dict:
+    """The non-empty leaves as {"00000": leaf, ...} in flatten order.
+
+    Orbax refuses zero-size arrays (MJX data has some, e.g. `act` of a model without
+    actuators), and they carry no values: they are rebuilt from the target's structure.
+    """
+    return {f"{i:05d}": x for i, x in enumerate(jax.tree.leaves(tree)) if math.prod(x.shape) > 0}
+
+
+def _unflat(flat: dict, abstract: Any) -> Any:
+    leaves, treedef = jax.tree.flatten(abstract)
+    out = [flat[f"{i:05d}"] if f"{i:05d}" in flat else np.zeros(x.shape, x.dtype) for i, x in enumerate(leaves)]
+    return jax.tree.unflatten(treedef, out)
+
+
+def _abstract(tree: Any) -> Any:
+    return jax.tree.map(lambda x: jax.ShapeDtypeStruct(np.shape(x), x.dtype), tree)
 
 
 def shape_signature(tree: Any) -> list[list]:
@@ -72,10 +94,10 @@ class Checkpointer:
 
     def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:
         """Saves `state` (None: the actor alone, as a sweep's per-run folders do) and the actor."""
-        items = {"actor": ocp.args.StandardSave(actor_params)}
+        items = {"actor": ocp.args.StandardSave(_flat(actor_params))}
         meta = dict(meta, step=int(step), signature=None)
         if state is not None:
-            items["state"] = ocp.args.StandardSave(state)
+            items["state"] = ocp.args.StandardSave(_flat(state))
             meta["signature"] = shape_signature(state)
         items["meta"] = ocp.args.JsonSave(meta)
         self._manager.save(int(step), args=ocp.args.Composite(**items), force=True)
@@ -96,23 +118,28 @@ class Checkpointer:
                 "Resume with the run's own config.yaml (only keys that keep shapes, such as "
                 "train.total_env_steps, may change), or start a new run with --out."
             )
-        restored = self._manager.restore(
-            step, args=ocp.args.Composite(state=ocp.args.StandardRestore(abstract_state))
-        )
-        return restored["state"], meta
+        target = _flat(_abstract(abstract_state))
+        restored = self._manager.restore(step, args=ocp.args.Composite(state=ocp.args.StandardRestore(target)))
+        return _unflat(restored["state"], abstract_state), meta
 
-    def restore_actor(self, step: int, abstract_actor: Any | None = None) -> tuple[Any, dict]:
+    def restore_actor(self, step: int, abstract_actor: Any) -> tuple[Any, dict]:
+        """The actor parameters alone, into the structure of `abstract_actor`."""
         meta = self.meta(step)
-        args = ocp.args.StandardRestore(abstract_actor) if abstract_actor is not None else ocp.args.StandardRestore()
-        restored = self._manager.restore(step, args=ocp.args.Composite(actor=args))
-        return restored["actor"], meta
+        target = _flat(_abstract(abstract_actor))
+        restored = self._manager.restore(step, args=ocp.args.Composite(actor=ocp.args.StandardRestore(target)))
+        return _unflat(restored["actor"], abstract_actor), meta
 
     def restore_latest(self, abstract_state: Any) -> tuple[Any, dict] | None:
-        """The newest step that restores cleanly, falling back past damaged ones; None if no steps."""
+        """The newest step that restores cleanly; None if there are no steps.
+
+        Damaged steps newer than it are moved aside to `<checkpoints>.damaged/` (kept for
+        inspection, never deleted) so that the resumed run can write those steps again.
+        """
         steps = self.steps()
+        damaged = []
         for step in reversed(steps):
             try:
-                return self.restore_state(step, abstract_state)
+                restored = self.restore_state(step, abstract_state)
             except CheckpointError:
                 raise
             except Exception as e:  # a damaged step: orbax raises many kinds of errors
@@ -121,6 +148,16 @@ class Checkpointer:
                     f"({type(e).__name__}: {str(e)[:200]}); trying the previous one",
                     file=sys.stderr,
                 )
+                damaged.append(step)
+                continue
+            if damaged:
+                aside = self.directory.rstrip("/") + ".damaged"
+                os.makedirs(aside, exist_ok=True)
+                for d in damaged:
+                    shutil.move(os.path.join(self.directory, str(d)), os.path.join(aside, f"{d}-{int(time.time())}"))
+                print(f"moved damaged step(s) {damaged} to {aside}", file=sys.stderr)
+                self._manager.reload()
+            return restored
         if steps:
             raise CheckpointError(f"no checkpoint in {self.directory} could be restored (tried steps {steps})")
         return None
