@@ -197,7 +197,7 @@ def train_runs(
         stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
         init_args = (stack(init_keys), stack(hps))
         init = jax.jit(jax.vmap(trainer.init))
-        run_chunk = jax.jit(jax.vmap(trainer.run_chunk), donate_argnums=0)
+        run_chunk = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0)
         evaluate = jax.jit(jax.vmap(trainer.evaluate))
         actor_params = jax.vmap(trainer.actor_params)
         unstack = lambda tree, i: jax.tree.map(lambda x: x[i], tree)

@@ -70,6 +70,8 @@ class Trainer:
     evaluate: Callable[[TrainState, jax.Array], dict]
     policy: Callable[..., jax.Array]
     actor_params: Callable[[TrainState], Params]  # the part of the state evaluation needs
+    # (learner, replay, key, hp) -> (learner, metrics): one iteration's G updates (benchmarks)
+    learn: Callable
     nets: Networks
     num_phases: int  # learner phases P (1 for MSAC)
 
@@ -277,6 +279,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         evaluate=jax.jit(evaluate),
         policy=policy,
         actor_params=lambda state: state.learner.actor_params,
+        learn=learn,
         nets=nets,
         num_phases=num_phases,
     )

@@ -1,0 +1,58 @@
+"""Shared helpers for the benchmarks: config loading, timing, tables and JSON output."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+import jax  # noqa: E402
+
+
+def machine() -> dict:
+    dev = jax.devices()[0]
+    return {"platform": dev.platform, "device": getattr(dev, "device_kind", str(dev)), "jax": jax.__version__,
+            "host": platform.node(), "cpus": os.cpu_count()}
+
+
+def load_config(path: str, sets: list[str]):
+    import envs
+    from cmsac_jax import config as config_lib
+
+    raw = config_lib.load_raw(path, sets)
+    return config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
+
+
+def make_env(cfg):
+    import envs
+
+    return envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
+
+
+def timed(fn, *args, repeats: int = 3):
+    """(first call seconds incl. compile, best later call seconds, last output)."""
+    t = time.perf_counter()
+    out = jax.block_until_ready(fn(*args))
+    first = time.perf_counter() - t
+    best = float("inf")
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = jax.block_until_ready(fn(*args))
+        best = min(best, time.perf_counter() - t)
+    return first, best, out
+
+
+def report(title: str, rows: list[dict], out: str | None, extra: dict | None = None) -> None:
+    cols = list(rows[0])
+    print(f"\n{title}  ({machine()['device']})")
+    print(" | ".join(f"{c:>16}" for c in cols))
+    for r in rows:
+        print(" | ".join(f"{r[c]:>16.4g}" if isinstance(r[c], float) else f"{r[c]!s:>16}" for c in cols))
+    if out:
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        with open(out, "w") as f:
+            json.dump({"title": title, "machine": machine(), "rows": rows, **(extra or {})}, f, indent=2)

@@ -1,0 +1,57 @@
+"""The real training loop end to end: compile time, then env steps/s and updates/s per chunk.
+
+  python benchmarks/train_e2e.py --config configs/paper_ellipse_cmsac.yaml --chunks 3 \
+      --out runs/bench/train_e2e.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import jax
+
+from common import load_config, make_env, report
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--chunks", type=int, default=3, help="timed chunks after the compiling one")
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    from cmsac_jax.runner import num_chunks, steps_per_chunk
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    cfg = load_config(args.config, args.set + ["train.learning_starts=0"])
+    env = make_env(cfg)
+    trainer = make_trainer(cfg, env)
+    hp = Hyperparams.from_config(cfg.algo)
+    t = time.perf_counter()
+    state = jax.block_until_ready(trainer.init(jax.random.PRNGKey(0), hp))
+    init_s = time.perf_counter() - t
+    t = time.perf_counter()
+    compiled = trainer.run_chunk.lower(state).compile()
+    compile_s = time.perf_counter() - t
+    rows = []
+    for i in range(args.chunks):
+        t = time.perf_counter()
+        state, m = compiled(state)
+        jax.block_until_ready(m)
+        dt = time.perf_counter() - t
+        steps = steps_per_chunk(cfg)
+        updates = cfg.train.chunk_iterations * cfg.train.updates_per_step
+        rows.append({"chunk": i, "seconds": dt, "env_steps_per_s": steps / dt, "updates_per_s": updates / dt})
+    best = min(r["seconds"] for r in rows)
+    total = num_chunks(cfg) * best + compile_s
+    report(f"training loop, {cfg.algo.name}, {cfg.train.num_envs} envs, G={cfg.train.updates_per_step}, "
+           f"batch {cfg.algo.batch_size}", rows, args.out,
+           {"compile_s": compile_s, "init_s": init_s, "projected_run_s": total,
+            "total_env_steps": num_chunks(cfg) * steps_per_chunk(cfg)})
+    print(f"compile {compile_s:.1f} s, init {init_s:.1f} s; projected full run "
+          f"({num_chunks(cfg) * steps_per_chunk(cfg):,} env steps, no eval): {total:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,52 @@
+"""Gradient updates per second of the C-MSAC learner inside a compiled loop (no env stepping).
+
+One update = both agents' actors, every phase's twin critics, temperatures and targets, with
+phase selection and the J_k estimate, on a batch sampled from a full replay buffer. Agents and
+phases are vmapped axes of one parameter pytree.
+
+  python benchmarks/update_throughput.py --config configs/paper_ellipse_cmsac.yaml \
+      --batch-sizes 256,512 --updates 200 --out runs/bench/update_throughput.json
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import jax
+import jax.numpy as jnp
+
+from common import load_config, make_env, report, timed
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--batch-sizes", default="256,512")
+    ap.add_argument("--updates", type=int, default=200, help="updates per timed call (one lax.scan)")
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    rows = []
+    for batch in [int(b) for b in args.batch_sizes.split(",")]:
+        cfg = load_config(args.config, args.set + [f"algo.batch_size={batch}", f"train.updates_per_step={args.updates}",
+                                                   "train.buffer_capacity=100000", "train.num_envs=64"])
+        env = make_env(cfg)
+        trainer = make_trainer(cfg, env)
+        hp = Hyperparams.from_config(cfg.algo)
+        state = trainer.init(jax.random.PRNGKey(0), hp)
+        # a full buffer of random rows: sampling and the losses see real shapes and values
+        data = jax.tree.map(lambda x: jax.random.uniform(jax.random.PRNGKey(1), x.shape, x.dtype), state.replay.data)
+        data = data.replace(valid=jnp.ones_like(data.valid), terminated=jnp.zeros_like(data.terminated))
+        replay = state.replay.replace(data=data, size=jnp.asarray(state.replay.capacity, jnp.int32))
+        learn = jax.jit(lambda learner, key: trainer.learn(learner, replay, key, hp)[0])
+        first, best, _ = timed(learn, state.learner, jax.random.PRNGKey(2))
+        rows.append({"algo": cfg.algo.name, "batch": batch, "hidden": "-".join(map(str, cfg.algo.hidden_sizes)),
+                     "phases": trainer.num_phases, "compile_s": first - best,
+                     "updates_per_s": args.updates / best})
+    report("C-MSAC gradient updates per second (2 agents x phases x twin critics)", rows, args.out)
+
+
+if __name__ == "__main__":
+    main()
