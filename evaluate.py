@@ -286,10 +286,13 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
 def write_video(env, states, path: str, fps: int = 50) -> str:
     """Renders copy 0's episode; raises RuntimeError with an install hint where GL is missing."""
     import imageio.v2 as imageio
+    import jax
 
-    from envs.rendering import render
+    from envs.rendering import render_arrays
 
-    frames = render(env, states)
+    ps = states.pipeline_state  # copy 0's states, leaves (T, ...)
+    targets = jax.vmap(env.target_world)(ps)
+    frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets))
     with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as w:
         for fr in frames:
             w.append_data(fr)

@@ -10,5 +10,5 @@ python3 benchmarks/env_throughput.py --batch-sizes 4096,16384 --steps 100 --out 
 python3 benchmarks/update_throughput.py --config configs/paper_ellipse_cmsac.yaml --batch-sizes 512 \
   --updates 500 --out "$out/update_throughput.json"
 python3 benchmarks/train_e2e.py --config configs/paper_ellipse_cmsac.yaml --chunks 2 --out "$out/train_e2e.json"
-python3 benchmarks/sweep_scaling.py --config configs/paper_ellipse_cmsac.yaml --runs 1,4,16 --chunks 1 \
+python3 benchmarks/sweep_scaling.py --config configs/paper_ellipse_cmsac.yaml --runs 1,4,16 --chunks 1 --set train.chunk_iterations=50 \
   --set train.num_envs=256 --set train.buffer_capacity=200000 --out "$out/sweep_scaling.json"
