@@ -1,9 +1,13 @@
 """Hyperparameter and seed sweeps as one vmapped program.
 
-`sweep.axes` maps keys to value lists; the axes combine as a grid. Only keys whose values are
-traced (seeds and the hyperparameters that `Hyperparams` carries) can be swept: every grid point
-then runs in the same compiled program, vmapped over a leading run axis. A key that changes
-array shapes or the program's structure is refused by name before anything is built.
+`sweep.axes` maps keys to value lists; the axes combine as a grid. Keys whose values are traced
+(seeds and the hyperparameters that `Hyperparams` carries) run in the same compiled program,
+vmapped over a leading run axis. A key that changes array shapes or the program's structure is
+refused by name before anything is built, with one exception: `algo.name`, because comparing
+C-MSAC with MSAC is the paper's main experiment. Its values have different critic sets, so each
+algorithm's grid points form one vmapped program of their own (`<out>/program-<algo>/`, which
+holds that program's full checkpoints), run one after the other; every grid point still gets
+its `run-NNN/` folder and one line in `sweep.json`.
 """
 
 from __future__ import annotations
@@ -35,6 +39,9 @@ SWEEPABLE = (
     "algo.msac_bias",
 )
 
+# Keys whose values need programs of their own: grid points are grouped by them.
+STRUCTURAL = ("algo.name",)
+
 _WHY_NOT = {
     "train.updates_per_step": "it is the length of the update scan (a shape); run one sweep per value",
     "train.num_envs": "it sets the batch of env copies (a shape)",
@@ -42,7 +49,6 @@ _WHY_NOT = {
     "algo.batch_size": "it sets the update batch's shape",
     "algo.hidden_sizes": "it sets the networks' shapes",
     "algo.num_init_states": "it sets the constraint-estimate batch's shape",
-    "algo.name": "C-MSAC and MSAC have different critic sets (shapes); sweep each in its own config",
     "algo.critic_update": "it changes the program's structure; sweep each value in its own config",
     "algo.violated_choice": "it changes the program's structure; sweep each value in its own config",
 }
@@ -56,7 +62,7 @@ def check_sweep(cfg: config_lib.Config) -> None:
     """Refuses axes that are not traced, naming the key and why, before anything is compiled."""
     for key, values in cfg.sweep.axes.items():
         k = _canonical(key)
-        if k not in SWEEPABLE:
+        if k not in SWEEPABLE and k not in STRUCTURAL:
             why = _WHY_NOT.get(k) or (
                 "environment parameters are compiled into the scene" if k.startswith("env.") else "it is not a config key that a sweep can trace")
             raise ConfigError(
@@ -160,28 +166,47 @@ def _score_key(row: dict) -> str:
 
 def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
                 progress=True, plot=True) -> RunResult:
+    from cmsac_jax.runner import prepare_run_dir
+
     points = grid(cfg)
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
-    result = train_runs(
-        cfg, [c for _, c in points], env, out, run_outs, make_trainer, hyperparams_from_config,
-        batched=True, resume=resume, aliases=aliases, progress=progress, plot=plot,
-        before_compile=lambda a: plan_memory(a, len(points)),
-    )
+    groups: dict[tuple, list[int]] = {}
+    for i, (_, c) in enumerate(points):
+        groups.setdefault(tuple(getattr(c.algo, k.split(".")[1]) for k in STRUCTURAL), []).append(i)
+    prepare_run_dir(out, resume)
+    if len(groups) > 1:
+        os.makedirs(out, exist_ok=True)
+        with open(os.path.join(out, "config.yaml"), "w") as f:
+            f.write(config_lib.dump(cfg))
+    runs, result = [None] * len(points), None
+    for values, idx in groups.items():
+        group_cfg = points[idx[0]][1]
+        base = dataclasses.replace(cfg, algo=group_cfg.algo) if len(groups) > 1 else cfg
+        program_out = os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out
+        result = train_runs(
+            base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
+            hyperparams_from_config, batched=True,
+            resume=resume and (len(groups) == 1 or os.path.isdir(program_out)),
+            aliases=aliases, progress=progress, plot=plot,
+            before_compile=lambda a, n=len(idx): plan_memory(a, n),
+        )
+        for i, r in zip(idx, result.runs):
+            runs[i] = r
     entries = []
-    for (settings, _), run in zip(points, result.runs):
+    for (settings, _), run in zip(points, runs):
         final = run.rows[-1]
         entries.append({"run": os.path.basename(run.out), "settings": settings,
                         "final": {k: v for k, v in final.items() if k.startswith(("eval/", "J/"))}})
-    key = _score_key(result.runs[0].rows[-1])
+    key = _score_key(runs[0].rows[-1])
     entries.sort(key=lambda e: -(e["final"].get(key) if e["final"].get(key) is not None else -np.inf))
-    summary = {"num_runs": len(points), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
+    summary = {"num_runs": len(points), "programs": len(groups), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
                "sorted_by": key, "runs": entries}
     with open(os.path.join(out, "sweep.json"), "w") as f:
         json.dump(summary, f, indent=2)
     with open(os.path.join(out, "sweep.md"), "w") as f:
         f.write(sweep_markdown(summary))
-    result.summary = {"final": entries[0]["final"], "sweep": summary}
-    return result
+    return RunResult(out=out, runs=runs, summary={"final": entries[0]["final"], "sweep": summary},
+                     state=result.state if len(groups) == 1 else None)
 
 
 def sweep_markdown(summary: dict) -> str:

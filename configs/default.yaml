@@ -10,11 +10,11 @@ algo:
 train:
   seed: 0
   num_envs: 32
-  total_env_steps: 200000
-  updates_per_step: 1
+  total_env_steps: 500000
+  updates_per_step: 2
   learning_starts: 5000
   buffer_capacity: 200000
   chunk_iterations: 250
-  eval_every: 40000
+  eval_every: 50000
   eval_episodes: 20
-  checkpoint_every: 40000
+  checkpoint_every: 100000

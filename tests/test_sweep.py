@@ -69,8 +69,22 @@ def test_sweep_writes_one_run_folder_and_entry_per_run(sweep_result):
     assert (out / "sweep.md").read_text().startswith("# Sweep: 3 runs")
 
 
-@pytest.mark.parametrize("key", ["algo.hidden_sizes", "train.num_envs", "train.updates_per_step", "algo.name",
-                                 "env.params.force_scale"])
+def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
+    cfg = config_lib.load(None, TINY + ["sweep.algo.name=[cmsac,msac]", "sweep.seed=[0,1]"])
+    out = tmp_path / "algos"
+    result = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False,
+                         plot=False)
+    summary = json.loads((out / "sweep.json").read_text())
+    assert summary["num_runs"] == 4 and summary["programs"] == 2
+    assert sorted((e["settings"]["algo.name"], e["settings"]["seed"]) for e in summary["runs"]) == [
+        ("cmsac", 0), ("cmsac", 1), ("msac", 0), ("msac", 1)]
+    assert (out / "program-cmsac" / "checkpoints").is_dir() and (out / "program-msac" / "checkpoints").is_dir()
+    assert config_lib.load(str(out / "run-002" / "config.yaml")).algo.name == "msac"
+    assert "J/phase1" in result.runs[0].rows[-1] and "J/phase1" not in result.runs[2].rows[-1]
+
+
+@pytest.mark.parametrize("key", ["algo.hidden_sizes", "train.num_envs", "train.updates_per_step",
+                                 "algo.critic_update", "env.params.force_scale"])
 def test_sweep_over_a_shape_changing_key_is_refused(key):
     cfg = config_lib.load(None, [f"sweep.{key}=[1,2]"])
     with pytest.raises(ConfigError, match=f"sweep.{key}: cannot be swept"):
