@@ -46,7 +46,8 @@ def _unflat(flat: dict, abstract: Any) -> Any:
 
 
 def _abstract(tree: Any) -> Any:
-    return jax.tree.map(lambda x: jax.ShapeDtypeStruct(np.shape(x), x.dtype), tree)
+    """ShapeDtypeStructs of the leaves, keeping their shardings (orbax restores into them)."""
+    return jax.tree.map(lambda x: jax.ShapeDtypeStruct(np.shape(x), x.dtype, sharding=getattr(x, "sharding", None)), tree)
 
 
 def shape_signature(tree: Any) -> list[list]:
@@ -107,7 +108,10 @@ class Checkpointer:
         return self._manager.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
 
     def restore_state(self, step: int, abstract_state: Any) -> tuple[Any, dict]:
-        """Restores `state` at `step` into the structure of `abstract_state` (ShapeDtypeStructs)."""
+        """Restores `state` at `step` into the structure of `abstract_state` (ShapeDtypeStructs).
+
+        Leaves whose ShapeDtypeStruct carries a sharding are restored straight into it, whatever
+        the devices that saved them (global arrays: resuming on another device count works)."""
         meta = self.meta(step)
         if meta.get("signature") is None:
             raise CheckpointError(f"checkpoint {self.directory}/{step} holds only the actor; it cannot resume training")

@@ -70,6 +70,13 @@ class TrainConfig:
     eval_episodes: int = 100
     checkpoint_every: int = 50_000
     keep_checkpoints: int = 3
+    # Devices to train on (the first so many of jax.devices()); null: every visible device.
+    # Results match one device's within float tolerance (see cmsac_jax/parallel.py).
+    devices: int | None = None
+    # Sweeps: how many of those devices split the run axis (independent learners); the other
+    # factor, devices / run_devices, splits env copies and replay rows (one learner each).
+    # null: as many as evenly divide both the run count and the devices. A single run uses 1.
+    run_devices: int | None = None
 
 
 @dataclass(frozen=True)
@@ -292,6 +299,11 @@ def validate(cfg: Config) -> None:
     for k in ("num_envs", "total_env_steps", "updates_per_step", "buffer_capacity", "chunk_iterations",
               "eval_every", "eval_episodes", "checkpoint_every", "keep_checkpoints"):
         need(getattr(t, k) > 0, f"train.{k}", f"must be > 0, got {getattr(t, k)}")
+    for k in ("devices", "run_devices"):
+        need(getattr(t, k) is None or getattr(t, k) > 0, f"train.{k}", f"must be > 0 or null, got {getattr(t, k)}")
+    if t.devices is not None and t.run_devices is not None:
+        need(t.devices % t.run_devices == 0, "train.run_devices",
+             f"must divide train.devices={t.devices}, got {t.run_devices}")
     need(t.learning_starts >= 0, "train.learning_starts", f"must be >= 0, got {t.learning_starts}")
     need(t.buffer_capacity >= t.num_envs, "train.buffer_capacity",
          f"must hold at least one step of every copy (train.num_envs={t.num_envs}), got {t.buffer_capacity}")

@@ -27,6 +27,7 @@ import jax
 import numpy as np
 
 from cmsac_jax import config as config_lib
+from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
@@ -196,22 +197,21 @@ def train_runs(
     if batched:
         stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
         init_args = (stack(init_keys), stack(hps))
-        init = jax.jit(jax.vmap(trainer.init))
-        run_chunk = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0)
-        evaluate = jax.jit(jax.vmap(trainer.evaluate))
+        init, chunk, evaluate = jax.vmap(trainer.init), jax.vmap(trainer.chunk), jax.vmap(trainer.evaluate)
         actor_params = jax.vmap(trainer.actor_params)
         unstack = lambda tree, i: jax.tree.map(lambda x: x[i], tree)
         eval_keys = lambda steps: np.stack([jax.random.fold_in(k, steps) for k in eval_roots])
     else:
         init_args = (init_keys[0], hps[0])
-        init = jax.jit(trainer.init)
-        run_chunk = trainer.run_chunk
-        evaluate = jax.jit(trainer.evaluate)
+        init, chunk, evaluate = trainer.init, trainer.chunk, trainer.evaluate
         actor_params = trainer.actor_params
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
+    mesh = parallel.make_mesh(base_cfg.train, len(runs) if batched else None)
     abstract = jax.eval_shape(init, *init_args)
+    shardings = parallel.state_shardings(mesh, abstract, batched)
+    init, run_chunk, evaluate = parallel.jit_loop(mesh, shardings, batched, init, chunk, evaluate)
     if before_compile is not None:
         before_compile(abstract)
 
@@ -221,9 +221,10 @@ def train_runs(
 
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
     if resume:
-        restored = root_ckpt.restore_latest(abstract)
+        restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings))
         if restored is not None:
             state, meta = restored
+            state = jax.device_put(state, shardings)  # places the zero-size leaves, rebuilt on the host
             start_chunk = int(meta["chunk"])
             wall_offset = float(meta.get("wall_s", 0.0))
             for r in runs:
