@@ -183,6 +183,7 @@ def train_runs(
     before_compile(abstract_state) runs after shapes are known and before any compilation.
     """
     aliases = dict(aliases or {})
+    mesh = parallel.make_mesh(base_cfg.train, len(run_cfgs) if batched else None)  # refuses bad layouts first
     prepare_run_dir(out, resume)
     runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]
     for r in runs:
@@ -208,7 +209,6 @@ def train_runs(
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
-    mesh = parallel.make_mesh(base_cfg.train, len(runs) if batched else None)
     abstract = jax.eval_shape(init, *init_args)
     shardings = parallel.state_shardings(mesh, abstract, batched)
     init, run_chunk, evaluate = parallel.jit_loop(mesh, shardings, batched, init, chunk, evaluate)
