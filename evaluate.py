@@ -21,6 +21,9 @@ from typing import Any, Callable
 
 import numpy as np
 
+# Headless offscreen rendering for --video; must be set before mujoco is imported.
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
 TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")
 
@@ -36,7 +39,8 @@ def parse_args(argv=None):
     p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle")
     p.add_argument("--episodes", type=int, default=100)
     p.add_argument("--disturbance", default="0,5,10,20,40",
-                   help="disturbance magnitudes for the robustness sweep, on each run's training path; '' to skip")
+                   help="robustness sweep on each run's training path: standard deviations in newtons of the "
+                        "Gaussian force added to every anchor force every 10 steps; '' to skip")
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--out", default=None, help="output folder (default: <run>/eval-<step>, or evals/<a>-vs-<b>)")
     p.add_argument("--no-progress", action="store_true")
@@ -141,7 +145,9 @@ def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SE
                     disturbance: list[float] | None = None, return_states: bool = False) -> dict:
     """All episodes (times every disturbance magnitude) of one trajectory family in one program.
 
-    policy_fn(obs (copies, obs_size)) -> actions (copies, action_size), deterministic.
+    policy_fn(obs (copies, obs_size), key) -> actions (copies, action_size); a learned actor is
+    evaluated deterministically (it ignores the key). disturbance: magnitudes in newtons (std of
+    the Gaussian kick per force component; the env's `disturbance_scale` is in action units).
     Returns per-episode numpy arrays: normalized target/lift reward, on-target ratio, length,
     termination flags; with `disturbance`, arrays have a leading magnitude axis.
     """
@@ -158,10 +164,10 @@ def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SE
         states = jax.vmap(env.reset)(keys)
         # the same episodes at every magnitude: tile, then overwrite the disturbance scale
         states = jax.tree.map(lambda x: jnp.concatenate([x] * len(mags)), states)
-        scale = jnp.repeat(jnp.asarray(mags, jnp.float32), episodes)
+        scale = jnp.repeat(jnp.asarray(mags, jnp.float32) / env.config.action_scale, episodes)
         info = dict(states.info, disturbance_scale=scale)
         states = states.replace(info=info)
-        res = rollout(env, lambda obs, k: policy_fn(obs), states, T, jax.random.fold_in(key, 1), return_states)
+        res = rollout(env, policy_fn, states, T, jax.random.fold_in(key, 1), return_states)
         out = {
             "target_reward": res.metric_sums["r_target"] / T,
             "lift_reward": res.metric_sums["r_lift"] / T,
@@ -336,7 +342,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     for run in runs:
         entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": run.cfg.env.trajectory,
                  "trajectories": {}, "robustness": []}
-        policy = lambda obs, run=run: run.policy(run.actor, obs)
+        policy = lambda obs, key, run=run: run.policy(run.actor, obs)
         for t in trajectories:
             bar.set_postfix_str(f"{run.name}: {t}")
             env = make_env(run.cfg, t)

@@ -2,9 +2,9 @@
 # Every speed figure of docs/performance.md on one GPU, within 10 minutes. Results land in $1.
 #   bash benchmarks/run_all.sh runs/bench
 set -euo pipefail
-out=${1:-runs/bench}
-mkdir -p "$out"
+out=$(realpath -m "${1:-runs/bench}")
 cd "$(dirname "$0")/.."
+mkdir -p "$out"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$out/gpu.txt" || true
 python3 benchmarks/env_throughput.py --batch-sizes 4096,16384 --steps 100 --out "$out/env_throughput.json"
 python3 benchmarks/update_throughput.py --config configs/paper_ellipse_cmsac.yaml --batch-sizes 512 \

@@ -44,6 +44,10 @@ class AlgoConfig:
     num_init_states: int = 40
     # "selected": update only the chosen phase's critics (paper text); "all": every phase (CRPO).
     critic_update: Literal["selected", "all"] = "all"
+    # Whether the constraint phases' critics include the entropy bonus of Eq. 3 (soft Q). Off by
+    # default: a soft Q sits about alpha * |target_entropy| / (1 - gamma) below the reward return
+    # that the threshold d_k measures, which would make "constraint met" depend on alpha.
+    soft_constraint_critics: bool = False
     # Which violated constraint to optimize when several are violated (Eq. 7 leaves it open).
     violated_choice: Literal["first", "most_violated"] = "first"
     # MSAC reward: sum_k msac_weights[k] * r_k + msac_bias (paper: 0.85 r_lift + 0.16 r_target - 0.1).

@@ -28,18 +28,22 @@ def critic_target(
     rewards: jax.Array,
     gamma: jax.Array,
     key: jax.Array,
+    entropy_weights: jax.Array | None = None,
 ) -> jax.Array:
     """Eq. 3 per agent and phase: y_{i,k} = r_k + gamma (1 - terminated) (min_j Q^target_{i,k,j}(s', a')
     - alpha_i log pi_i(a'_i | s'_i)), a' sampled from every agent's current policy.
 
     Truncated transitions carry terminated = 0, so they bootstrap; terminations do not.
-    rewards: `(B, P)`. Returns `(A, P, B)`, gradients stopped.
+    rewards: `(B, P)`. entropy_weights: `(P,)` scales the entropy bonus per phase (None: all
+    ones, Eq. 3 as written; 0 makes that phase's critic a plain reward critic).
+    Returns `(A, P, B)`, gradients stopped.
     """
     next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
     next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
     next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
     alpha = jnp.exp(log_alpha)  # (A,)
-    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * next_log_prob[:, None, :]  # (A, P, B)
+    w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
+    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
     target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
     return jax.lax.stop_gradient(target)
 
@@ -55,6 +59,7 @@ def critic_loss(
     phase_mask: jax.Array,
     gamma: jax.Array,
     key: jax.Array,
+    entropy_weights: jax.Array | None = None,
 ) -> tuple[jax.Array, dict]:
     """Eq. 2/3 per agent, phase and twin; Eq. 8 through `phase_mask`.
 
@@ -65,7 +70,8 @@ def critic_loss(
     Returns the loss (summed over agents, phases and twins; each critic's gradient is its own)
     and aux metrics.
     """
-    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key)
+    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key,
+                           entropy_weights)
     q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
     sq_err = jnp.square(q - target[:, :, None, :])
     per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)

@@ -28,7 +28,7 @@ import numpy as np
 
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
-from cmsac_jax.checkpoint import Checkpointer
+from cmsac_jax.checkpoint import Checkpointer, CheckpointError
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
 # Crash injection for the resume tests: SIGKILL this process once the metrics line of this env
@@ -226,6 +226,10 @@ def train_runs(
             state, meta = restored
             state = jax.device_put(state, shardings)  # places the zero-size leaves, rebuilt on the host
             start_chunk = int(meta["chunk"])
+            if int(meta["step"]) != start_chunk * steps_per_chunk(base_cfg):
+                raise CheckpointError(
+                    f"checkpoint {meta['step']} was written with a different chunk size (train.chunk_iterations "
+                    f"x train.num_envs); resume with the run's own values of both")
             wall_offset = float(meta.get("wall_s", 0.0))
             for r in runs:
                 r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]

@@ -181,7 +181,8 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     runs, result = [None] * len(points), None
     for values, idx in groups.items():
         group_cfg = points[idx[0]][1]
-        base = dataclasses.replace(cfg, algo=group_cfg.algo) if len(groups) > 1 else cfg
+        # the group's structural keys (algo.name) come from its grid points, not the top level
+        base = dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, name=group_cfg.algo.name))
         program_out = os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,

@@ -94,6 +94,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
     target_entropy = float(algo.target_entropy if algo.target_entropy is not None else -env.agent_action_size)
     nets = Networks(num_agents, num_phases, env.agent_obs_size, env.agent_action_size, tuple(algo.hidden_sizes))
     adam = optax.scale_by_adam()
+    # Constraint critics estimate J_k against a threshold made of reward alone (Eq. 5), so by
+    # default they learn the reward return; the objective's critic is always soft (Eq. 3).
+    soft = 1.0 if algo.soft_constraint_critics else 0.0
+    entropy_weights = jnp.asarray([soft] * (num_phases - 1) + [1.0], jnp.float32)  # (P,)
     per_phase = lambda f: jax.vmap(jax.vmap(f))  # over the (A, P) axes of critic pytrees
 
     def learner_rewards(phase_rewards: jax.Array, hp: Hyperparams) -> jax.Array:
@@ -149,7 +153,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
 
         (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
             learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
-            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic,
+            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic, entropy_weights,
         )
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)

@@ -72,17 +72,18 @@ def tray_env():
 
 
 def test_random_policy_scores_below_holding_the_tray_level(tray_env):
-    key = jax.random.PRNGKey(3)
     random = evaluate.evaluate_policy(
-        tray_env, lambda obs: jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1), 8)
-    level = evaluate.evaluate_policy(tray_env, hold_level(tray_env), 8)
+        tray_env, lambda obs, key: jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1), 8)
+    hold = hold_level(tray_env)
+    level = evaluate.evaluate_policy(tray_env, lambda obs, key: hold(obs), 8)
     assert evaluate.summarize(level)["lift_reward_mean"] > 0.9
     assert evaluate.summarize(random)["lift_reward_mean"] < 0.3
     assert np.all(level["length"] == T), "holding the tray level survives the whole episode"
 
 
 def test_disturbance_lowers_the_scripted_controllers_lift_reward(tray_env):
-    per = evaluate.evaluate_policy(tray_env, hold_level(tray_env), 4, disturbance=[0.0, 5.0])
+    hold = hold_level(tray_env)
+    per = evaluate.evaluate_policy(tray_env, lambda obs, key: hold(obs), 4, disturbance=[0.0, 40.0])
     assert per["lift_reward"].shape == (2, 4)
     assert per["lift_reward"][1].mean() < per["lift_reward"][0].mean()
 

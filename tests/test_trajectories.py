@@ -76,7 +76,8 @@ def test_s_curve_is_the_cubic_bezier_and_s_shaped():
               + 3 * (1 - t) * t ** 2 * p[2] + t ** 3 * p[3])
   np.testing.assert_allclose(tr.s_curve(jnp.float32(t)), expected, rtol=1e-5)
   pts = path_points("s_curve")
-  np.testing.assert_allclose(pts[0], p[0]) and np.testing.assert_allclose(pts[-1], p[3])
+  np.testing.assert_allclose(pts[0], p[0], atol=1e-6)
+  np.testing.assert_allclose(pts[-1], p[3], atol=1e-6)
   # P1 and P2 lie on opposite sides of the chord P0-P3, and the curve's
   # signed curvature changes sign once: an S, not a C.
   chord = p[3] - p[0]
