@@ -97,6 +97,9 @@ def load_run(path: str, step: int | None) -> LoadedRun:
 
     with open(os.path.join(path, "config.yaml")) as f:
         raw = yaml.safe_load(f)
+    if (raw.get("sweep") or {}).get("axes"):
+        raise EvalError(f"--run {path}: is a sweep's root folder; evaluate its runs instead "
+                        f"(--run {os.path.join(path, 'run-000')} ...), listed in {path}/sweep.md")
     raw.pop("sweep", None)
     cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
     ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)

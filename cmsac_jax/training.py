@@ -231,6 +231,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         episode_length = state.episode_length + 1
         completed = jnp.sum(done)
         return_sum = jnp.sum(jnp.where(done[:, None], episode_return, 0.0), axis=0) / env.episode_length  # (K,)
+        length_sum = jnp.sum(jnp.where(done, episode_length, 0))
         episode_return = jnp.where(done[:, None], 0.0, episode_return)
         episode_length = jnp.where(done, 0, episode_length)
         fresh = jax.vmap(env.reset)(jax.random.split(k_reset, train.num_envs))
@@ -246,10 +247,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             replay=replay, rng=rng, env_steps=env_steps,
             updates=state.updates + do_update.astype(jnp.int32) * train.updates_per_step,
         )
-        return new_state, (metrics, do_update.astype(jnp.float32), completed, return_sum)
+        return new_state, (metrics, do_update.astype(jnp.float32), completed, return_sum, length_sum)
 
     def chunk(state: TrainState) -> tuple[TrainState, dict]:
-        state, (metrics, updated, completed, return_sum) = jax.lax.scan(
+        state, (metrics, updated, completed, return_sum, length_sum) = jax.lax.scan(
             iteration, state, None, length=train.chunk_iterations
         )
         out = {k: _masked_mean(v, updated) for k, v in metrics.items()}
@@ -259,6 +260,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         totals = jnp.sum(return_sum, axis=0)  # (K,)
         for k in range(num_env_phases):
             out[f"train/return_phase{k}"] = jnp.where(episodes > 0, totals[k] / jnp.maximum(episodes, 1), jnp.nan)
+        out["train/episode_length"] = jnp.where(episodes > 0, jnp.sum(length_sum) / jnp.maximum(episodes, 1), jnp.nan)
         out["train/episodes"] = episodes
         out["env_steps"] = state.env_steps
         out["updates"] = state.updates
