@@ -257,6 +257,8 @@ def train_runs(
             for new, old in aliases.items():
                 if old in d:
                     d[new] = d[old]
+            # every line carries the latest evaluation; this says when it was measured
+            d["eval/env_steps"] = env_steps
             out_rows.append(d)
         return out_rows
 
@@ -357,7 +359,8 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
             for k in sorted({k for r in rows for k in r if k.startswith(prefix)}):
-                pts = [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None]
+                pts = [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
+                       and (not k.startswith("eval/") or r.get("eval/env_steps", r["env_steps"]) == r["env_steps"])]
                 if not pts:
                     continue
                 x, y = zip(*pts)
