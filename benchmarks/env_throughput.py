@@ -32,105 +32,120 @@ import envs  # noqa: E402
 
 
 def hover(env) -> jax.Array:
-  cfg = env.config
-  up = (cfg.tray_mass + cfg.ball_mass) * 9.81 / 4 / cfg.action_scale
-  return jnp.tile(jnp.array([0.0, 0.0, up]), 4)  # (12,)
+    cfg = env.config
+    up = (cfg.tray_mass + cfg.ball_mass) * 9.81 / 4 / cfg.action_scale
+    return jnp.tile(jnp.array([0.0, 0.0, up]), 4)  # (12,)
 
 
 def plain_mjx(env, batch: int, steps: int):
-  data = jax.vmap(lambda _: env._data0)(jnp.arange(batch))
-  qfrc = jnp.zeros(env.sys.nv).at[2].set(
-      (env.config.tray_mass + env.config.ball_mass) * 9.81)
-  data = data.replace(qfrc_applied=jnp.broadcast_to(qfrc, data.qvel.shape))
+    data = jax.vmap(lambda _: env._data0)(jnp.arange(batch))
+    qfrc = jnp.zeros(env.sys.nv).at[2].set((env.config.tray_mass + env.config.ball_mass) * 9.81)
+    data = data.replace(qfrc_applied=jnp.broadcast_to(qfrc, data.qvel.shape))
 
-  def control_step(d, _):
-    d = jax.lax.fori_loop(0, env.config.n_substeps,
-                          lambda _, d: jax.vmap(mjx.step, (None, 0))(env.sys, d), d)
-    return d, None
+    def control_step(d, _):
+        d = jax.lax.fori_loop(
+            0, env.config.n_substeps, lambda _, d: jax.vmap(mjx.step, (None, 0))(env.sys, d), d
+        )
+        return d, None
 
-  run = jax.jit(lambda d: jax.lax.scan(control_step, d, None, length=steps)[0])
-  return run, (data,)
+    run = jax.jit(lambda d: jax.lax.scan(control_step, d, None, length=steps)[0])
+    return run, (data,)
 
 
 def full_env(env, batch: int, steps: int):
-  keys = jax.random.split(jax.random.PRNGKey(0), batch)
-  first = jax.jit(jax.vmap(env.reset))(keys)
-  base = hover(env)
+    keys = jax.random.split(jax.random.PRNGKey(0), batch)
+    first = jax.jit(jax.vmap(env.reset))(keys)
+    base = hover(env)
 
-  def control_step(carry, _):
-    state, key = carry
-    key, k = jax.random.split(key)
-    action = base + 0.3 * jax.random.uniform(k, (batch, 12), minval=-1, maxval=1)
-    state = jax.vmap(env.step)(state, action)
-    done = state.done
-    def reset_where(a, b):
-      return jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b)
-    # Auto-reset the copies that are done back to their start state.
-    ps = jax.tree.map(reset_where, first.pipeline_state, state.pipeline_state)
-    obs = reset_where(first.obs, state.obs)
-    info = dict(state.info, steps=jnp.where(done, 0.0, state.info["steps"]))
-    return (state.replace(pipeline_state=ps, obs=obs, info=info), key), done
+    def control_step(carry, _):
+        state, key = carry
+        key, k = jax.random.split(key)
+        action = base + 0.3 * jax.random.uniform(k, (batch, 12), minval=-1, maxval=1)
+        state = jax.vmap(env.step)(state, action)
+        done = state.done
 
-  def run(state, key):
-    (state, _), dones = jax.lax.scan(control_step, (state, key), None,
-                                     length=steps)
-    return state, jnp.sum(dones)
+        def reset_where(a, b):
+            return jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b)
 
-  return jax.jit(run), (first, jax.random.PRNGKey(1))
+        # Auto-reset the copies that are done back to their start state.
+        ps = jax.tree.map(reset_where, first.pipeline_state, state.pipeline_state)
+        obs = reset_where(first.obs, state.obs)
+        info = dict(state.info, steps=jnp.where(done, 0.0, state.info["steps"]))
+        return (state.replace(pipeline_state=ps, obs=obs, info=info), key), done
+
+    def run(state, key):
+        (state, _), dones = jax.lax.scan(control_step, (state, key), None, length=steps)
+        return state, jnp.sum(dones)
+
+    return jax.jit(run), (first, jax.random.PRNGKey(1))
 
 
 def measure(make, env, batch, steps):
-  run, args = make(env, batch, steps)
-  t0 = time.perf_counter()
-  jax.block_until_ready(run(*args))  # compile + warm-up
-  compile_s = time.perf_counter() - t0
-  t0 = time.perf_counter()
-  out = jax.block_until_ready(run(*args))
-  elapsed = time.perf_counter() - t0
-  result = dict(batch=batch, steps=steps, compile_plus_first_s=compile_s,
-                seconds=elapsed, steps_per_s=batch * steps / elapsed)
-  if isinstance(out, tuple):
-    result["episodes_ended"] = int(out[1])
-  return result
+    run, args = make(env, batch, steps)
+    t0 = time.perf_counter()
+    jax.block_until_ready(run(*args))  # compile + warm-up
+    compile_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    out = jax.block_until_ready(run(*args))
+    elapsed = time.perf_counter() - t0
+    result = dict(
+        batch=batch,
+        steps=steps,
+        compile_plus_first_s=compile_s,
+        seconds=elapsed,
+        steps_per_s=batch * steps / elapsed,
+    )
+    if isinstance(out, tuple):
+        result["episodes_ended"] = int(out[1])
+    return result
 
 
 def main():
-  ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-  ap.add_argument("--batch-sizes", default="64,1024,16384")
-  ap.add_argument("--steps", type=int, default=200)
-  ap.add_argument("--trajectory", default="ellipse")
-  ap.add_argument("--out", default=None, help="write results as JSON here")
-  args = ap.parse_args()
-  batches = [int(b) for b in args.batch_sizes.split(",")]
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--batch-sizes", default="64,1024,16384")
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--trajectory", default="ellipse")
+    ap.add_argument("--out", default=None, help="write results as JSON here")
+    args = ap.parse_args()
+    batches = [int(b) for b in args.batch_sizes.split(",")]
 
-  env = envs.make("tray_balance", trajectory=args.trajectory)
-  rows = []
-  for batch in batches:
-    for name, make in (("mjx_step", plain_mjx), ("env_step", full_env)):
-      r = measure(make, env, batch, args.steps)
-      r["kind"] = name
-      rows.append(r)
-      print(f"{name:9s} batch {batch:6d}: {r['steps_per_s']:12,.0f} control "
-            f"steps/s  (compile+first {r['compile_plus_first_s']:.1f} s)",
-            flush=True)
+    env = envs.make("tray_balance", trajectory=args.trajectory)
+    rows = []
+    for batch in batches:
+        for name, make in (("mjx_step", plain_mjx), ("env_step", full_env)):
+            r = measure(make, env, batch, args.steps)
+            r["kind"] = name
+            rows.append(r)
+            print(
+                f"{name:9s} batch {batch:6d}: {r['steps_per_s']:12,.0f} control "
+                f"steps/s  (compile+first {r['compile_plus_first_s']:.1f} s)",
+                flush=True,
+            )
 
-  print(f"\n{'batch':>7} {'mjx_step/s':>14} {'env_step/s':>14} {'env/mjx':>8}")
-  for batch in batches:
-    a = next(r for r in rows if r["batch"] == batch and r["kind"] == "mjx_step")
-    b = next(r for r in rows if r["batch"] == batch and r["kind"] == "env_step")
-    print(f"{batch:7d} {a['steps_per_s']:14,.0f} {b['steps_per_s']:14,.0f} "
-          f"{b['steps_per_s'] / a['steps_per_s']:8.2f}")
+    print(f"\n{'batch':>7} {'mjx_step/s':>14} {'env_step/s':>14} {'env/mjx':>8}")
+    for batch in batches:
+        a = next(r for r in rows if r["batch"] == batch and r["kind"] == "mjx_step")
+        b = next(r for r in rows if r["batch"] == batch and r["kind"] == "env_step")
+        print(
+            f"{batch:7d} {a['steps_per_s']:14,.0f} {b['steps_per_s']:14,.0f} "
+            f"{b['steps_per_s'] / a['steps_per_s']:8.2f}"
+        )
 
-  if args.out:
-    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    meta = dict(device=str(jax.devices()[0]), backend=jax.default_backend(),
-                jax=jax.__version__, python=platform.python_version(),
-                n_substeps=env.config.n_substeps, dt=env.dt,
-                trajectory=args.trajectory)
-    with open(args.out, "w") as f:
-      json.dump(dict(meta=meta, results=rows), f, indent=2)
-    print(f"wrote {args.out}")
+    if args.out:
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+        meta = dict(
+            device=str(jax.devices()[0]),
+            backend=jax.default_backend(),
+            jax=jax.__version__,
+            python=platform.python_version(),
+            n_substeps=env.config.n_substeps,
+            dt=env.dt,
+            trajectory=args.trajectory,
+        )
+        with open(args.out, "w") as f:
+            json.dump(dict(meta=meta, results=rows), f, indent=2)
+        print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":
-  main()
+    main()

@@ -15,29 +15,34 @@ _ENVS = {"tray_balance": (TrayBalance, TrayBalanceConfig)}
 
 
 def _lookup(name: str):
-  if name not in _ENVS:
-    raise ValueError(f"unknown env {name!r}; choose one of {tuple(_ENVS)}")
-  return _ENVS[name]
+    if name not in _ENVS:
+        raise ValueError(f"unknown env {name!r}; choose one of {tuple(_ENVS)}")
+    return _ENVS[name]
 
 
 def config_class(name: str) -> type:
-  """The frozen dataclass of every parameter ``make(name, ...)`` accepts."""
-  return _lookup(name)[1]
+    """The frozen dataclass of every parameter ``make(name, ...)`` accepts."""
+    return _lookup(name)[1]
 
 
 def make(name: str, trajectory: str = "ellipse", **overrides) -> TrayBalance:
-  """Builds an env; ``overrides`` are fields of ``config_class(name)``."""
-  env_cls, cfg_cls = _lookup(name)
-  if trajectory not in TRAJECTORIES:
-    raise ValueError(f"unknown trajectory {trajectory!r}; choose one of "
-                     f"{TRAJECTORIES}")
-  allowed = [f.name for f in dataclasses.fields(cfg_cls)]
-  for key in overrides:
-    if key not in allowed:
-      raise ValueError(f"unknown {name} parameter {key!r}; allowed: "
-                       f"{', '.join(allowed)}")
-  return env_cls(trajectory, cfg_cls(**overrides))
+    """Builds an env; ``overrides`` are fields of ``config_class(name)``."""
+    env_cls, cfg_cls = _lookup(name)
+    if trajectory not in TRAJECTORIES:
+        raise ValueError(f"unknown trajectory {trajectory!r}; choose one of {TRAJECTORIES}")
+    allowed = [f.name for f in dataclasses.fields(cfg_cls)]
+    for key in overrides:
+        if key not in allowed:
+            raise ValueError(f"unknown {name} parameter {key!r}; allowed: {', '.join(allowed)}")
+    return env_cls(trajectory, cfg_cls(**overrides))
 
 
-__all__ = ["make", "config_class", "TRAJECTORIES", "TRAINING_TRAJECTORIES",
-           "TrayBalance", "TrayBalanceConfig", "TrayState"]
+__all__ = [
+    "make",
+    "config_class",
+    "TRAJECTORIES",
+    "TRAINING_TRAJECTORIES",
+    "TrayBalance",
+    "TrayBalanceConfig",
+    "TrayState",
+]

@@ -21,63 +21,58 @@ SAFE_HALF_WIDTH = 0.34  # 0.4 m tray half-width - 2 ball radii of 0.03 m
 # S-curve control points: P0 and P3 fixed at the ends of the y axis, P1 and P2
 # on opposite sides of that axis, which gives the S. The Bezier curve lies in
 # the convex hull of its control points, so it is inside |x| <= 0.3, |y| <= 0.3.
-S_CURVE_POINTS = np.array(
-    [[0.0, -0.3], [0.3, -0.1], [-0.3, 0.1], [0.0, 0.3]], np.float32
-)  # (4, 2)
+S_CURVE_POINTS = np.array([[0.0, -0.3], [0.3, -0.1], [-0.3, 0.1], [0.0, 0.3]], np.float32)  # (4, 2)
 SQUARE_POINTS = np.array(
     [[-0.25, -0.25], [0.25, -0.25], [0.25, 0.25], [-0.25, 0.25]], np.float32
 )  # (4, 2), counter-clockwise
-TRIANGLE_POINTS = np.array(
-    [[0.0, 0.28], [-0.25, -0.2], [0.25, -0.2]], np.float32
-)  # (3, 2)
+TRIANGLE_POINTS = np.array([[0.0, 0.28], [-0.25, -0.2], [0.25, -0.2]], np.float32)  # (3, 2)
 
 
 def ellipse(t: jax.Array, params: jax.Array) -> jax.Array:
-  """Ellipse centred on the tray, one lap for t in [0, 1].
+    """Ellipse centred on the tray, one lap for t in [0, 1].
 
-  params: (2,) semi-axes (a, b) along the tray's x and y, drawn per episode.
-  """
-  angle = 2.0 * jnp.pi * t
-  return jnp.stack([params[0] * jnp.cos(angle), params[1] * jnp.sin(angle)])
+    params: (2,) semi-axes (a, b) along the tray's x and y, drawn per episode.
+    """
+    angle = 2.0 * jnp.pi * t
+    return jnp.stack([params[0] * jnp.cos(angle), params[1] * jnp.sin(angle)])
 
 
 def s_curve(t: jax.Array, params: jax.Array = S_CURVE_POINTS) -> jax.Array:
-  """Cubic Bezier (1-t)^3 P0 + 3(1-t)^2 t P1 + 3(1-t) t^2 P2 + t^3 P3.
+    """Cubic Bezier (1-t)^3 P0 + 3(1-t)^2 t P1 + 3(1-t) t^2 P2 + t^3 P3.
 
-  params: (4, 2) control points P0..P3.
-  """
-  p = jnp.asarray(params)
-  s = 1.0 - t
-  return (s**3 * p[0] + 3.0 * s**2 * t * p[1] + 3.0 * s * t**2 * p[2]
-          + t**3 * p[3])
+    params: (4, 2) control points P0..P3.
+    """
+    p = jnp.asarray(params)
+    s = 1.0 - t
+    return s**3 * p[0] + 3.0 * s**2 * t * p[1] + 3.0 * s * t**2 * p[2] + t**3 * p[3]
 
 
 def polyline(t: jax.Array, points: jax.Array) -> jax.Array:
-  """Closed polyline through ``points`` (n, 2), at constant speed.
+    """Closed polyline through ``points`` (n, 2), at constant speed.
 
-  t in [0, 1] is the fraction of the total perimeter travelled; t = 0 and t = 1
-  are both the first point.
-  """
-  p = jnp.asarray(points)
-  q = jnp.roll(p, -1, axis=0)  # each segment's end point
-  lengths = jnp.linalg.norm(q - p, axis=-1)  # (n,)
-  ends = jnp.cumsum(lengths)
-  starts = ends - lengths
-  s = jnp.clip(t, 0.0, 1.0) * ends[-1]  # arc length travelled
-  # Index of the segment containing s; s == perimeter stays in the last one.
-  i = jnp.clip(jnp.sum(s >= ends), 0, p.shape[0] - 1)
-  frac = (s - starts[i]) / lengths[i]
-  return p[i] + frac * (q[i] - p[i])
+    t in [0, 1] is the fraction of the total perimeter travelled; t = 0 and t = 1
+    are both the first point.
+    """
+    p = jnp.asarray(points)
+    q = jnp.roll(p, -1, axis=0)  # each segment's end point
+    lengths = jnp.linalg.norm(q - p, axis=-1)  # (n,)
+    ends = jnp.cumsum(lengths)
+    starts = ends - lengths
+    s = jnp.clip(t, 0.0, 1.0) * ends[-1]  # arc length travelled
+    # Index of the segment containing s; s == perimeter stays in the last one.
+    i = jnp.clip(jnp.sum(s >= ends), 0, p.shape[0] - 1)
+    frac = (s - starts[i]) / lengths[i]
+    return p[i] + frac * (q[i] - p[i])
 
 
 def square(t: jax.Array, params: jax.Array = SQUARE_POINTS) -> jax.Array:
-  """Closed square through 4 fixed points, constant speed, one lap."""
-  return polyline(t, params)
+    """Closed square through 4 fixed points, constant speed, one lap."""
+    return polyline(t, params)
 
 
 def triangle(t: jax.Array, params: jax.Array = TRIANGLE_POINTS) -> jax.Array:
-  """Closed triangle through 3 fixed points, constant speed, one lap."""
-  return polyline(t, params)
+    """Closed triangle through 3 fixed points, constant speed, one lap."""
+    return polyline(t, params)
 
 
 PATHS = {
@@ -88,12 +83,10 @@ PATHS = {
 }
 
 
-def sample_params(name: str, rng: jax.Array, axis_min: float = 0.1,
-                  axis_max: float = 0.3) -> jax.Array:
-  """Per-episode path parameters: random semi-axes for the ellipse, the fixed
-  points for the others."""
-  if name == "ellipse":
-    return jax.random.uniform(rng, (2,), minval=axis_min, maxval=axis_max)
-  fixed = {"s_curve": S_CURVE_POINTS, "square": SQUARE_POINTS,
-           "triangle": TRIANGLE_POINTS}
-  return jnp.asarray(fixed[name])
+def sample_params(name: str, rng: jax.Array, axis_min: float = 0.1, axis_max: float = 0.3) -> jax.Array:
+    """Per-episode path parameters: random semi-axes for the ellipse, the fixed
+    points for the others."""
+    if name == "ellipse":
+        return jax.random.uniform(rng, (2,), minval=axis_min, maxval=axis_max)
+    fixed = {"s_curve": S_CURVE_POINTS, "square": SQUARE_POINTS, "triangle": TRIANGLE_POINTS}
+    return jnp.asarray(fixed[name])

@@ -27,393 +27,437 @@ from mujoco import mjx
 from envs import ik, scene, trajectories
 
 METRIC_KEYS = (
-    "r_lift", "r_dist", "r_ang", "r_target", "r_msac", "on_target",
-    "ik_residual_pos", "ik_residual_rot", "term_ball_edge", "term_ground",
-    "term_anchor_low", "term_nonfinite", "truncated",
+    "r_lift",
+    "r_dist",
+    "r_ang",
+    "r_target",
+    "r_msac",
+    "on_target",
+    "ik_residual_pos",
+    "ik_residual_rot",
+    "term_ball_edge",
+    "term_ground",
+    "term_anchor_low",
+    "term_nonfinite",
+    "truncated",
 )
 
 
 @dataclasses.dataclass(frozen=True)
 class TrayBalanceConfig:
-  """Every parameter ``envs.make("tray_balance", **overrides)`` accepts."""
+    """Every parameter ``envs.make("tray_balance", **overrides)`` accepts."""
 
-  episode_length: int = 500           # T, control steps
-  action_scale: float = 100.0         # N per unit action
-  n_substeps: int = 5                 # physics steps per control step (50 Hz)
-  physics_dt: float = 0.004           # s
-  solver_iterations: int = 4
-  ls_iterations: int = 8
-  tray_mass: float = 5.5              # kg: 13.5 N per anchor, 13.5% of range
-  tray_half: float = 0.4              # m: the tray is 0.8 x 0.8
-  tray_half_thickness: float = 0.01   # m: 0.02 thick
-  ball_radius: float = 0.03           # m
-  ball_mass: float = 0.1              # kg
-  start_height: float = 0.95          # m, tray centre at reset
-  lift_height: float = 0.10           # m: p0 = start + lift_height
-  ball_start_noise: float = 0.02      # m, uniform offset of the ball in x, y
-  ellipse_axis_min: float = 0.1       # m
-  ellipse_axis_max: float = 0.3       # m
-  # Rewards (paper sec. 5.2, 6.2).
-  lift_dist_weight: float = 0.8
-  lift_ang_weight: float = 0.2
-  dist_scale: float = 5.0
-  ang_scale: float = 20.0
-  target_scale: float = 25.0
-  msac_lift_weight: float = 0.85
-  msac_target_weight: float = 0.16
-  msac_time_weight: float = 0.1
-  on_target_threshold: float = 0.95   # on_target = r_target > this
-  # Termination (paper sec. 5.3).
-  edge_margin: float = 0.03           # m: ball centre this close to the rim
-  ball_escape_height: float = 0.3     # m above the ball's resting height
-  ground_tolerance: float = 0.02      # m above the floor counts as on it
-  anchor_min_height: float = 0.85     # m
-  # Arms.
-  ik_damping: float = 0.05            # lambda of the DLS step
-  ik_iterations: int = 2              # DLS steps per control step
-  # Evaluation-time disturbance (paper sec. 6.3.5); 0 = off.
-  disturbance_scale: float = 0.0      # std of the kick, in action units
-  disturbance_interval: int = 10      # control steps between kicks
-  obs_clip: float = 10.0
+    episode_length: int = 500  # T, control steps
+    action_scale: float = 100.0  # N per unit action
+    n_substeps: int = 5  # physics steps per control step (50 Hz)
+    physics_dt: float = 0.004  # s
+    solver_iterations: int = 4
+    ls_iterations: int = 8
+    tray_mass: float = 5.5  # kg: 13.5 N per anchor, 13.5% of range
+    tray_half: float = 0.4  # m: the tray is 0.8 x 0.8
+    tray_half_thickness: float = 0.01  # m: 0.02 thick
+    ball_radius: float = 0.03  # m
+    ball_mass: float = 0.1  # kg
+    start_height: float = 0.95  # m, tray centre at reset
+    lift_height: float = 0.10  # m: p0 = start + lift_height
+    ball_start_noise: float = 0.02  # m, uniform offset of the ball in x, y
+    ellipse_axis_min: float = 0.1  # m
+    ellipse_axis_max: float = 0.3  # m
+    # Rewards (paper sec. 5.2, 6.2).
+    lift_dist_weight: float = 0.8
+    lift_ang_weight: float = 0.2
+    dist_scale: float = 5.0
+    ang_scale: float = 20.0
+    target_scale: float = 25.0
+    msac_lift_weight: float = 0.85
+    msac_target_weight: float = 0.16
+    msac_time_weight: float = 0.1
+    on_target_threshold: float = 0.95  # on_target = r_target > this
+    # Termination (paper sec. 5.3).
+    edge_margin: float = 0.03  # m: ball centre this close to the rim
+    ball_escape_height: float = 0.3  # m above the ball's resting height
+    ground_tolerance: float = 0.02  # m above the floor counts as on it
+    anchor_min_height: float = 0.85  # m
+    # Arms.
+    ik_damping: float = 0.05  # lambda of the DLS step
+    ik_iterations: int = 2  # DLS steps per control step
+    # Evaluation-time disturbance (paper sec. 6.3.5); 0 = off.
+    disturbance_scale: float = 0.0  # std of the kick, in action units
+    disturbance_interval: int = 10  # control steps between kicks
+    obs_clip: float = 10.0
 
-  def __post_init__(self):
-    positive = ("episode_length", "action_scale", "n_substeps", "physics_dt",
-                "solver_iterations", "ls_iterations", "tray_mass", "tray_half",
-                "tray_half_thickness", "ball_radius", "ball_mass",
-                "start_height", "disturbance_interval", "obs_clip",
-                "ik_damping")
-    for k in positive:
-      if not getattr(self, k) > 0:
-        raise ValueError(f"{k} must be > 0, got {getattr(self, k)!r}")
-    for k in ("ik_iterations", "disturbance_scale", "ball_start_noise",
-              "edge_margin"):
-      if getattr(self, k) < 0:
-        raise ValueError(f"{k} must be >= 0, got {getattr(self, k)!r}")
-    if not 0 < self.ellipse_axis_min <= self.ellipse_axis_max:
-      raise ValueError("need 0 < ellipse_axis_min <= ellipse_axis_max, got "
-                       f"{self.ellipse_axis_min}, {self.ellipse_axis_max}")
-    safe = self.tray_half - 2 * self.ball_radius
-    if self.ellipse_axis_max > safe:
-      raise ValueError(f"ellipse_axis_max {self.ellipse_axis_max} leaves less "
-                       f"than two ball radii to the edge (max {safe:.3f})")
+    def __post_init__(self):
+        positive = (
+            "episode_length",
+            "action_scale",
+            "n_substeps",
+            "physics_dt",
+            "solver_iterations",
+            "ls_iterations",
+            "tray_mass",
+            "tray_half",
+            "tray_half_thickness",
+            "ball_radius",
+            "ball_mass",
+            "start_height",
+            "disturbance_interval",
+            "obs_clip",
+            "ik_damping",
+        )
+        for k in positive:
+            if not getattr(self, k) > 0:
+                raise ValueError(f"{k} must be > 0, got {getattr(self, k)!r}")
+        for k in ("ik_iterations", "disturbance_scale", "ball_start_noise", "edge_margin"):
+            if getattr(self, k) < 0:
+                raise ValueError(f"{k} must be >= 0, got {getattr(self, k)!r}")
+        if not 0 < self.ellipse_axis_min <= self.ellipse_axis_max:
+            raise ValueError(
+                "need 0 < ellipse_axis_min <= ellipse_axis_max, got "
+                f"{self.ellipse_axis_min}, {self.ellipse_axis_max}"
+            )
+        safe = self.tray_half - 2 * self.ball_radius
+        if self.ellipse_axis_max > safe:
+            raise ValueError(
+                f"ellipse_axis_max {self.ellipse_axis_max} leaves less "
+                f"than two ball radii to the edge (max {safe:.3f})"
+            )
 
-  def scene_params(self) -> scene.SceneParams:
-    return scene.SceneParams(
-        tray_half=self.tray_half, tray_half_thickness=self.tray_half_thickness,
-        tray_mass=self.tray_mass, ball_radius=self.ball_radius,
-        ball_mass=self.ball_mass, start_height=self.start_height,
-        physics_dt=self.physics_dt, solver_iterations=self.solver_iterations,
-        ls_iterations=self.ls_iterations)
+    def scene_params(self) -> scene.SceneParams:
+        return scene.SceneParams(
+            tray_half=self.tray_half,
+            tray_half_thickness=self.tray_half_thickness,
+            tray_mass=self.tray_mass,
+            ball_radius=self.ball_radius,
+            ball_mass=self.ball_mass,
+            start_height=self.start_height,
+            physics_dt=self.physics_dt,
+            solver_iterations=self.solver_iterations,
+            ls_iterations=self.ls_iterations,
+        )
 
 
 @struct.dataclass
 class TrayState:
-  """What brax calls the pipeline state; all of it resets with the episode."""
+    """What brax calls the pipeline state; all of it resets with the episode."""
 
-  data: mjx.Data         # physics: tray (qpos 0:7) and ball (qpos 7:14)
-  arm_qpos: jax.Array    # (28,) arm joint angles, driven by IK
-  path_params: jax.Array  # per-episode trajectory parameters
-  target: jax.Array      # (3,) current target, tray frame
-  steps: jax.Array       # () float32 control steps since reset; the target's
-                         # phase is steps / T. info["steps"] mirrors it.
+    data: mjx.Data  # physics: tray (qpos 0:7) and ball (qpos 7:14)
+    arm_qpos: jax.Array  # (28,) arm joint angles, driven by IK
+    path_params: jax.Array  # per-episode trajectory parameters
+    target: jax.Array  # (3,) current target, tray frame
+    steps: jax.Array  # () float32 control steps since reset; the target's
+    # phase is steps / T. info["steps"] mirrors it.
 
 
 def _canonical(q: jax.Array) -> jax.Array:
-  """q and -q are the same rotation; pick w >= 0 so the obs is continuous."""
-  return jnp.where(q[0] < 0, -q, q)
+    """q and -q are the same rotation; pick w >= 0 so the obs is continuous."""
+    return jnp.where(q[0] < 0, -q, q)
 
 
 class TrayBalance(Env):
-  """The C-MSAC tray-balancing task as a brax env."""
+    """The C-MSAC tray-balancing task as a brax env."""
 
-  num_agents = 2
-  agent_action_size = 6
-  num_phases = 2  # 0 = lift, 1 = target
-  phase_names = ("lift", "target")
+    num_agents = 2
+    agent_action_size = 6
+    num_phases = 2  # 0 = lift, 1 = target
+    phase_names = ("lift", "target")
 
-  def __init__(self, trajectory: str = "ellipse",
-               config: TrayBalanceConfig = TrayBalanceConfig()):
-    if trajectory not in trajectories.PATHS:
-      raise ValueError(f"unknown trajectory {trajectory!r}; choose one of "
-                       f"{tuple(trajectories.PATHS)}")
-    self.trajectory = trajectory
-    self.config = cfg = config
-    p = cfg.scene_params()
-    self.scene_params = p
-    self.mj_model = mujoco.MjModel.from_xml_string(scene.physics_xml(p))
-    self.sys = mjx.put_model(self.mj_model)
-    arms_model = mujoco.MjModel.from_xml_string(scene.arms_xml(p))
-    self.arms = ik.ArmKinematics(arms_model, scene.grip_site_names(),
-                                 cfg.ik_damping)
+    def __init__(self, trajectory: str = "ellipse", config: TrayBalanceConfig = TrayBalanceConfig()):
+        if trajectory not in trajectories.PATHS:
+            raise ValueError(f"unknown trajectory {trajectory!r}; choose one of {tuple(trajectories.PATHS)}")
+        self.trajectory = trajectory
+        self.config = cfg = config
+        p = cfg.scene_params()
+        self.scene_params = p
+        self.mj_model = mujoco.MjModel.from_xml_string(scene.physics_xml(p))
+        self.sys = mjx.put_model(self.mj_model)
+        arms_model = mujoco.MjModel.from_xml_string(scene.arms_xml(p))
+        self.arms = ik.ArmKinematics(arms_model, scene.grip_site_names(), cfg.ik_damping)
 
-    self._anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
-    self._anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
-    h, t = cfg.tray_half, cfg.tray_half_thickness
-    self._tray_corners = jnp.asarray(
-        [[sx * h, sy * h, sz * t] for sx in (-1, 1) for sy in (-1, 1)
-         for sz in (-1, 1)], jnp.float32)  # (8, 3)
-    self._start_pos = jnp.array([0.0, 0.0, cfg.start_height], jnp.float32)
-    self._lift_target = self._start_pos + jnp.array([0, 0, cfg.lift_height])
-    self._ball_rest_z = t + cfg.ball_radius  # ball centre, tray frame
+        self._anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
+        self._anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
+        h, t = cfg.tray_half, cfg.tray_half_thickness
+        self._tray_corners = jnp.asarray(
+            [[sx * h, sy * h, sz * t] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], jnp.float32
+        )  # (8, 3)
+        self._start_pos = jnp.array([0.0, 0.0, cfg.start_height], jnp.float32)
+        self._lift_target = self._start_pos + jnp.array([0, 0, cfg.lift_height])
+        self._ball_rest_z = t + cfg.ball_radius  # ball centre, tray frame
 
-    self._qpos0 = jnp.asarray(self.mj_model.qpos0, jnp.float32)
-    self._data0 = mjx.make_data(self.sys).replace(qpos=self._qpos0)
-    start_anchors = np.asarray(self._anchor_local) + np.asarray(self._start_pos)
-    self._arm_qpos0 = jnp.asarray(ik.solve_ik_numpy(
-        arms_model, scene.grip_site_names(), start_anchors,
-        np.asarray(self._anchor_rot), cfg.ik_damping), jnp.float32)
-    self._path = trajectories.PATHS[trajectory]
-    params0 = trajectories.sample_params(
-        trajectory, jax.random.PRNGKey(0), cfg.ellipse_axis_min,
-        cfg.ellipse_axis_max)
-    self._fallback = TrayState(self._data0, self._arm_qpos0, params0,
-                               self._target_local(params0, 0.0),
-                               jnp.zeros((), jnp.float32))
-    self._agent_obs_size = int(self._agent_obs(self._fallback).shape[-1])
+        self._qpos0 = jnp.asarray(self.mj_model.qpos0, jnp.float32)
+        self._data0 = mjx.make_data(self.sys).replace(qpos=self._qpos0)
+        start_anchors = np.asarray(self._anchor_local) + np.asarray(self._start_pos)
+        self._arm_qpos0 = jnp.asarray(
+            ik.solve_ik_numpy(
+                arms_model,
+                scene.grip_site_names(),
+                start_anchors,
+                np.asarray(self._anchor_rot),
+                cfg.ik_damping,
+            ),
+            jnp.float32,
+        )
+        self._path = trajectories.PATHS[trajectory]
+        params0 = trajectories.sample_params(
+            trajectory, jax.random.PRNGKey(0), cfg.ellipse_axis_min, cfg.ellipse_axis_max
+        )
+        self._fallback = TrayState(
+            self._data0,
+            self._arm_qpos0,
+            params0,
+            self._target_local(params0, 0.0),
+            jnp.zeros((), jnp.float32),
+        )
+        self._agent_obs_size = int(self._agent_obs(self._fallback).shape[-1])
 
-  # -- sizes ------------------------------------------------------------------
+    # -- sizes ------------------------------------------------------------------
 
-  @property
-  def agent_obs_size(self) -> int:
-    return self._agent_obs_size
+    @property
+    def agent_obs_size(self) -> int:
+        return self._agent_obs_size
 
-  @property
-  def observation_size(self) -> int:
-    return self.num_agents * self._agent_obs_size
+    @property
+    def observation_size(self) -> int:
+        return self.num_agents * self._agent_obs_size
 
-  @property
-  def action_size(self) -> int:
-    return self.num_agents * self.agent_action_size
+    @property
+    def action_size(self) -> int:
+        return self.num_agents * self.agent_action_size
 
-  @property
-  def episode_length(self) -> int:
-    return self.config.episode_length
+    @property
+    def episode_length(self) -> int:
+        return self.config.episode_length
 
-  @property
-  def backend(self) -> str:
-    return "mjx"
+    @property
+    def backend(self) -> str:
+        return "mjx"
 
-  @property
-  def dt(self) -> float:
-    return self.config.physics_dt * self.config.n_substeps
+    @property
+    def dt(self) -> float:
+        return self.config.physics_dt * self.config.n_substeps
 
-  # -- geometry ---------------------------------------------------------------
+    # -- geometry ---------------------------------------------------------------
 
-  def _target_local(self, params: jax.Array, steps) -> jax.Array:
-    """Target in the tray frame at ball-centre height above the top surface,
-    so a ball resting exactly on it scores r_target = 1."""
-    xy = self._path(jnp.asarray(steps, jnp.float32) / self.episode_length,
-                    params)
-    return jnp.concatenate([xy, jnp.array([self._ball_rest_z])])
+    def _target_local(self, params: jax.Array, steps) -> jax.Array:
+        """Target in the tray frame at ball-centre height above the top surface,
+        so a ball resting exactly on it scores r_target = 1."""
+        xy = self._path(jnp.asarray(steps, jnp.float32) / self.episode_length, params)
+        return jnp.concatenate([xy, jnp.array([self._ball_rest_z])])
 
-  def anchors(self, qpos: jax.Array) -> jax.Array:
-    """(4, 3) anchor positions in the world."""
-    rot = bmath.quat_to_3x3(qpos[3:7])
-    return qpos[:3] + self._anchor_local @ rot.T
+    def anchors(self, qpos: jax.Array) -> jax.Array:
+        """(4, 3) anchor positions in the world."""
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        return qpos[:3] + self._anchor_local @ rot.T
 
-  def hand_targets(self, qpos: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """Where the hands must be: (4, 3) positions, (4, 3, 3) rotations."""
-    rot = bmath.quat_to_3x3(qpos[3:7])
-    return self.anchors(qpos), rot @ self._anchor_rot
+    def hand_targets(self, qpos: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """Where the hands must be: (4, 3) positions, (4, 3, 3) rotations."""
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        return self.anchors(qpos), rot @ self._anchor_rot
 
-  def target_world(self, ps: TrayState) -> jax.Array:
-    qpos = ps.data.qpos
-    return qpos[:3] + bmath.quat_to_3x3(qpos[3:7]) @ ps.target
+    def target_world(self, ps: TrayState) -> jax.Array:
+        qpos = ps.data.qpos
+        return qpos[:3] + bmath.quat_to_3x3(qpos[3:7]) @ ps.target
 
-  # -- physics ----------------------------------------------------------------
+    # -- physics ----------------------------------------------------------------
 
-  def _anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
-    """Generalized force of world-frame forces (4, 3) at the anchors.
+    def _anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
+        """Generalized force of world-frame forces (4, 3) at the anchors.
 
-    The tray's free joint takes the net force (world frame) and the net torque
-    about its centre of mass in the tray's own frame (MuJoCo's free-joint
-    angular dofs are body-local): sum_i a_i x (R^T F_i).
-    """
-    rot = bmath.quat_to_3x3(qpos[3:7])
-    torque = jnp.sum(jnp.cross(self._anchor_local, force @ rot), axis=0)
-    qfrc = jnp.zeros(self.sys.nv)
-    return qfrc.at[0:3].set(jnp.sum(force, axis=0)).at[3:6].set(torque)
+        The tray's free joint takes the net force (world frame) and the net torque
+        about its centre of mass in the tray's own frame (MuJoCo's free-joint
+        angular dofs are body-local): sum_i a_i x (R^T F_i).
+        """
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        torque = jnp.sum(jnp.cross(self._anchor_local, force @ rot), axis=0)
+        qfrc = jnp.zeros(self.sys.nv)
+        return qfrc.at[0:3].set(jnp.sum(force, axis=0)).at[3:6].set(torque)
 
-  def physics_step(self, data: mjx.Data, force: jax.Array) -> mjx.Data:
-    """One control step: n_substeps of mjx.step with the anchor forces
-    re-applied at the anchors' current positions each substep."""
-    def substep(d, _):
-      d = d.replace(qfrc_applied=self._anchor_qfrc(d.qpos, force))
-      return mjx.step(self.sys, d), None
-    data, _ = jax.lax.scan(substep, data, None, length=self.config.n_substeps)
-    return data
+    def physics_step(self, data: mjx.Data, force: jax.Array) -> mjx.Data:
+        """One control step: n_substeps of mjx.step with the anchor forces
+        re-applied at the anchors' current positions each substep."""
 
-  def follow_anchors(self, arm_qpos: jax.Array, qpos: jax.Array) -> jax.Array:
-    """ik_iterations DLS steps of the arms towards the anchors of ``qpos``."""
-    tpos, trot = self.hand_targets(qpos)
-    return jax.lax.fori_loop(
-        0, self.config.ik_iterations,
-        lambda _, q: self.arms.ik_step(q, tpos, trot), arm_qpos)
+        def substep(d, _):
+            d = d.replace(qfrc_applied=self._anchor_qfrc(d.qpos, force))
+            return mjx.step(self.sys, d), None
 
-  # -- observations, rewards, termination -------------------------------------
+        data, _ = jax.lax.scan(substep, data, None, length=self.config.n_substeps)
+        return data
 
-  def _agent_obs(self, ps: TrayState) -> jax.Array:
-    """(num_agents, agent_obs_size); see docs/environment.md for the layout."""
-    qpos, qvel = ps.data.qpos, ps.data.qvel
-    p_t, q_t = qpos[0:3], qpos[3:7]
-    p_b, q_b = qpos[7:10], qpos[10:14]
-    rot_t = bmath.quat_to_3x3(q_t)
-    rot_b = bmath.quat_to_3x3(q_b)
-    v_t, w_t = qvel[0:3], rot_t @ qvel[3:6]  # world frame
-    v_b, w_b = qvel[6:9], rot_b @ qvel[9:12]
-    ball_local = rot_t.T @ (p_b - p_t)
-    to_target = ps.target - ball_local
-    to_lift = self._lift_target - p_t
-    common = jnp.concatenate([
-        ball_local,                       # 0:3
-        _canonical(q_b),                  # 3:7
-        rot_t.T @ (v_b - v_t),            # 7:10
-        rot_t.T @ w_b,                    # 10:13
-        p_t - self._start_pos,            # 13:16
-        _canonical(q_t),                  # 16:20
-        v_t,                              # 20:23
-        w_t,                              # 23:26
-        ps.target,                        # 26:29
-        to_target,                        # 29:32
-        jnp.linalg.norm(to_target)[None],  # 32
-        to_lift,                          # 33:36
-        jnp.linalg.norm(to_lift)[None],    # 36
-    ])
-    anchors = (self.anchors(qpos) - self._start_pos).reshape(
-        self.num_agents, -1)  # (2, 6): each agent's own two anchors
-    obs = jnp.concatenate(
-        [jnp.broadcast_to(common, (self.num_agents, common.shape[0])),
-         anchors], axis=-1)
-    return jnp.clip(obs, -self.config.obs_clip, self.config.obs_clip)
+    def follow_anchors(self, arm_qpos: jax.Array, qpos: jax.Array) -> jax.Array:
+        """ik_iterations DLS steps of the arms towards the anchors of ``qpos``."""
+        tpos, trot = self.hand_targets(qpos)
+        return jax.lax.fori_loop(
+            0, self.config.ik_iterations, lambda _, q: self.arms.ik_step(q, tpos, trot), arm_qpos
+        )
 
-  def rewards(self, ps: TrayState) -> dict[str, jax.Array]:
-    """Paper sec. 5.2 / 6.2 rewards of one state (all scalars)."""
-    cfg = self.config
-    qpos = ps.data.qpos
-    p_t, q_t, p_b = qpos[0:3], qpos[3:7], qpos[7:10]
-    r_dist = jnp.exp(-cfg.dist_scale * jnp.sum((p_t - self._lift_target) ** 2))
-    # <q_T, q0> with q0 = identity is q_T's w; the square ignores q vs -q.
-    r_ang = jnp.exp(-cfg.ang_scale * (1.0 - q_t[0] ** 2))
-    r_lift = cfg.lift_dist_weight * r_dist + cfg.lift_ang_weight * r_ang
-    r_target = jnp.exp(
-        -cfg.target_scale * jnp.sum((p_b - self.target_world(ps)) ** 2))
-    r_msac = (cfg.msac_lift_weight * r_lift + cfg.msac_target_weight * r_target
-              - cfg.msac_time_weight * 1.0)
-    return dict(r_lift=r_lift, r_dist=r_dist, r_ang=r_ang, r_target=r_target,
-                r_msac=r_msac)
+    # -- observations, rewards, termination -------------------------------------
 
-  def terminations(self, ps: TrayState) -> dict[str, jax.Array]:
-    """Paper sec. 5.3 early-termination conditions, each a bool scalar."""
-    cfg = self.config
-    qpos = ps.data.qpos
-    p_t, p_b = qpos[0:3], qpos[7:10]
-    rot_t = bmath.quat_to_3x3(qpos[3:7])
-    ball = rot_t.T @ (p_b - p_t)
-    at_edge = jnp.max(jnp.abs(ball[:2])) > cfg.tray_half - cfg.edge_margin
-    off_tray = ((ball[2] < cfg.tray_half_thickness)
-                | (ball[2] > self._ball_rest_z + cfg.ball_escape_height))
-    tray_low = jnp.min(p_t[2] + self._tray_corners @ rot_t.T[:, 2])
-    ground = ((p_b[2] < cfg.ball_radius + cfg.ground_tolerance)
-              | (tray_low < cfg.ground_tolerance))
-    anchor_low = jnp.min(self.anchors(qpos)[:, 2]) < cfg.anchor_min_height
-    return dict(term_ball_edge=at_edge | off_tray, term_ground=ground,
-                term_anchor_low=anchor_low)
+    def _agent_obs(self, ps: TrayState) -> jax.Array:
+        """(num_agents, agent_obs_size); see docs/environment.md for the layout."""
+        qpos, qvel = ps.data.qpos, ps.data.qvel
+        p_t, q_t = qpos[0:3], qpos[3:7]
+        p_b, q_b = qpos[7:10], qpos[10:14]
+        rot_t = bmath.quat_to_3x3(q_t)
+        rot_b = bmath.quat_to_3x3(q_b)
+        v_t, w_t = qvel[0:3], rot_t @ qvel[3:6]  # world frame
+        v_b, w_b = qvel[6:9], rot_b @ qvel[9:12]
+        ball_local = rot_t.T @ (p_b - p_t)
+        to_target = ps.target - ball_local
+        to_lift = self._lift_target - p_t
+        common = jnp.concatenate(
+            [
+                ball_local,  # 0:3
+                _canonical(q_b),  # 3:7
+                rot_t.T @ (v_b - v_t),  # 7:10
+                rot_t.T @ w_b,  # 10:13
+                p_t - self._start_pos,  # 13:16
+                _canonical(q_t),  # 16:20
+                v_t,  # 20:23
+                w_t,  # 23:26
+                ps.target,  # 26:29
+                to_target,  # 29:32
+                jnp.linalg.norm(to_target)[None],  # 32
+                to_lift,  # 33:36
+                jnp.linalg.norm(to_lift)[None],  # 36
+            ]
+        )
+        anchors = (self.anchors(qpos) - self._start_pos).reshape(
+            self.num_agents, -1
+        )  # (2, 6): each agent's own two anchors
+        obs = jnp.concatenate(
+            [jnp.broadcast_to(common, (self.num_agents, common.shape[0])), anchors], axis=-1
+        )
+        return jnp.clip(obs, -self.config.obs_clip, self.config.obs_clip)
 
-  def team_rewards(self, r: dict[str, jax.Array]) -> jax.Array:
-    """(num_phases,) team reward: the mean over agents of each agent's phase
-    reward. The tray is shared, so every agent's reward is the same and the
-    mean equals it; the mean is kept so the definition reads as the paper's."""
-    per_agent = jnp.broadcast_to(jnp.stack([r["r_lift"], r["r_target"]]),
-                                 (self.num_agents, self.num_phases))
-    return jnp.mean(per_agent, axis=0)
+    def rewards(self, ps: TrayState) -> dict[str, jax.Array]:
+        """Paper sec. 5.2 / 6.2 rewards of one state (all scalars)."""
+        cfg = self.config
+        qpos = ps.data.qpos
+        p_t, q_t, p_b = qpos[0:3], qpos[3:7], qpos[7:10]
+        r_dist = jnp.exp(-cfg.dist_scale * jnp.sum((p_t - self._lift_target) ** 2))
+        # <q_T, q0> with q0 = identity is q_T's w; the square ignores q vs -q.
+        r_ang = jnp.exp(-cfg.ang_scale * (1.0 - q_t[0] ** 2))
+        r_lift = cfg.lift_dist_weight * r_dist + cfg.lift_ang_weight * r_ang
+        r_target = jnp.exp(-cfg.target_scale * jnp.sum((p_b - self.target_world(ps)) ** 2))
+        r_msac = (
+            cfg.msac_lift_weight * r_lift + cfg.msac_target_weight * r_target - cfg.msac_time_weight * 1.0
+        )
+        return dict(r_lift=r_lift, r_dist=r_dist, r_ang=r_ang, r_target=r_target, r_msac=r_msac)
 
-  # -- brax API ---------------------------------------------------------------
+    def terminations(self, ps: TrayState) -> dict[str, jax.Array]:
+        """Paper sec. 5.3 early-termination conditions, each a bool scalar."""
+        cfg = self.config
+        qpos = ps.data.qpos
+        p_t, p_b = qpos[0:3], qpos[7:10]
+        rot_t = bmath.quat_to_3x3(qpos[3:7])
+        ball = rot_t.T @ (p_b - p_t)
+        at_edge = jnp.max(jnp.abs(ball[:2])) > cfg.tray_half - cfg.edge_margin
+        off_tray = (ball[2] < cfg.tray_half_thickness) | (
+            ball[2] > self._ball_rest_z + cfg.ball_escape_height
+        )
+        tray_low = jnp.min(p_t[2] + self._tray_corners @ rot_t.T[:, 2])
+        ground = (p_b[2] < cfg.ball_radius + cfg.ground_tolerance) | (tray_low < cfg.ground_tolerance)
+        anchor_low = jnp.min(self.anchors(qpos)[:, 2]) < cfg.anchor_min_height
+        return dict(term_ball_edge=at_edge | off_tray, term_ground=ground, term_anchor_low=anchor_low)
 
-  def reset(self, rng: jax.Array) -> State:
-    rng, k_ball, k_path = jax.random.split(rng, 3)
-    offset = jax.random.uniform(k_ball, (2,), minval=-1.0, maxval=1.0)
-    qpos = self._qpos0.at[7:9].add(self.config.ball_start_noise * offset)
-    data = self._data0.replace(qpos=qpos)
-    params = trajectories.sample_params(
-        self.trajectory, k_path, self.config.ellipse_axis_min,
-        self.config.ellipse_axis_max)
-    zero = jnp.zeros((), jnp.float32)
-    ps = TrayState(data, self._arm_qpos0, params,
-                   self._target_local(params, 0.0), zero)
-    info = dict(
-        steps=zero, truncation=zero, discard=zero,
-        phase_rewards=jnp.zeros((self.num_phases,), jnp.float32),
-        disturbance_scale=jnp.asarray(self.config.disturbance_scale,
-                                      jnp.float32),
-        rng=rng)
-    return State(ps, self._agent_obs(ps).reshape(-1), zero, zero,
-                 {k: zero for k in METRIC_KEYS}, info)
+    def team_rewards(self, r: dict[str, jax.Array]) -> jax.Array:
+        """(num_phases,) team reward: the mean over agents of each agent's phase
+        reward. The tray is shared, so every agent's reward is the same and the
+        mean equals it; the mean is kept so the definition reads as the paper's."""
+        per_agent = jnp.broadcast_to(
+            jnp.stack([r["r_lift"], r["r_target"]]), (self.num_agents, self.num_phases)
+        )
+        return jnp.mean(per_agent, axis=0)
 
-  def step(self, state: State, action: jax.Array) -> State:
-    cfg = self.config
-    ps: TrayState = state.pipeline_state
-    info = dict(state.info)
-    steps = ps.steps
+    # -- brax API ---------------------------------------------------------------
 
-    # Actions: (num_agents, 6) -> one 3-D force per anchor, in anchor order.
-    act = jnp.clip(jnp.reshape(action, (self.num_agents * 2, 3)), -1.0, 1.0)
-    rng, key = jax.random.split(info["rng"])
-    kick = jnp.where(jnp.mod(steps, cfg.disturbance_interval) == 0,
-                     info["disturbance_scale"], 0.0)
-    act = act + kick * jax.random.normal(key, act.shape)
-    data = self.physics_step(ps.data, cfg.action_scale * act)
-    arm_qpos = self.follow_anchors(ps.arm_qpos, data.qpos)
-    steps = steps + 1
-    new = TrayState(data, arm_qpos, ps.path_params,
-                    self._target_local(ps.path_params, steps), steps)
+    def reset(self, rng: jax.Array) -> State:
+        rng, k_ball, k_path = jax.random.split(rng, 3)
+        offset = jax.random.uniform(k_ball, (2,), minval=-1.0, maxval=1.0)
+        qpos = self._qpos0.at[7:9].add(self.config.ball_start_noise * offset)
+        data = self._data0.replace(qpos=qpos)
+        params = trajectories.sample_params(
+            self.trajectory, k_path, self.config.ellipse_axis_min, self.config.ellipse_axis_max
+        )
+        zero = jnp.zeros((), jnp.float32)
+        ps = TrayState(data, self._arm_qpos0, params, self._target_local(params, 0.0), zero)
+        info = dict(
+            steps=zero,
+            truncation=zero,
+            discard=zero,
+            phase_rewards=jnp.zeros((self.num_phases,), jnp.float32),
+            disturbance_scale=jnp.asarray(self.config.disturbance_scale, jnp.float32),
+            rng=rng,
+        )
+        return State(ps, self._agent_obs(ps).reshape(-1), zero, zero, {k: zero for k in METRIC_KEYS}, info)
 
-    # A non-finite copy is terminated and replaced by the last finite state
-    # (or the nominal start); its obs/reward are never non-finite.
-    finite = _all_finite(new)
-    fallback = jax.tree.map(
-        lambda a, b: jnp.where(_all_finite(ps), a, b), ps, self._fallback)
-    new = jax.tree.map(lambda a, b: jnp.where(finite, a, b), new, fallback)
+    def step(self, state: State, action: jax.Array) -> State:
+        cfg = self.config
+        ps: TrayState = state.pipeline_state
+        info = dict(state.info)
+        steps = ps.steps
 
-    r = self.rewards(new)
-    terms = self.terminations(new)
-    res_pos, res_rot = self.arms.residual(arm_qpos, *self.hand_targets(
-        new.data.qpos))
-    nonfinite = jnp.logical_not(finite)
-    terminated = (terms["term_ball_edge"] | terms["term_ground"]
-                  | terms["term_anchor_low"] | nonfinite)
-    truncated = (steps >= cfg.episode_length) & jnp.logical_not(terminated)
+        # Actions: (num_agents, 6) -> one 3-D force per anchor, in anchor order.
+        act = jnp.clip(jnp.reshape(action, (self.num_agents * 2, 3)), -1.0, 1.0)
+        rng, key = jax.random.split(info["rng"])
+        kick = jnp.where(jnp.mod(steps, cfg.disturbance_interval) == 0, info["disturbance_scale"], 0.0)
+        act = act + kick * jax.random.normal(key, act.shape)
+        data = self.physics_step(ps.data, cfg.action_scale * act)
+        arm_qpos = self.follow_anchors(ps.arm_qpos, data.qpos)
+        steps = steps + 1
+        new = TrayState(data, arm_qpos, ps.path_params, self._target_local(ps.path_params, steps), steps)
 
-    obs = self._agent_obs(new).reshape(-1)
-    prev_obs = jnp.where(jnp.isfinite(state.obs), state.obs, 0.0)
-    obs = jnp.where(finite, obs, prev_obs)
-    keep = finite.astype(jnp.float32)
-    f32 = lambda x: jnp.asarray(x, jnp.float32)
-    metrics = {k: f32(v) * keep for k, v in r.items()}
-    metrics.update(
-        on_target=f32(r["r_target"] > cfg.on_target_threshold) * keep,
-        ik_residual_pos=jnp.where(finite, jnp.max(res_pos), 0.0),
-        ik_residual_rot=jnp.where(finite, jnp.max(res_rot), 0.0),
-        term_nonfinite=f32(nonfinite), truncated=f32(truncated),
-        **{k: f32(v) * keep for k, v in terms.items()})
-    info.update(truncation=f32(truncated), discard=f32(nonfinite),
-                phase_rewards=self.team_rewards(r) * keep, rng=rng)
-    # brax's EpisodeWrapper (which marks its states with "episode_done") adds
-    # one to info["steps"] after this step itself; counting here as well would
-    # advance it twice.
-    if "episode_done" not in info:
-      info["steps"] = steps
-    done = f32(terminated | truncated)
-    return state.replace(pipeline_state=new, obs=obs,
-                         reward=metrics["r_msac"], done=done, metrics=metrics,
-                         info=info)
+        # A non-finite copy is terminated and replaced by the last finite state
+        # (or the nominal start); its obs/reward are never non-finite.
+        finite = _all_finite(new)
+        fallback = jax.tree.map(lambda a, b: jnp.where(_all_finite(ps), a, b), ps, self._fallback)
+        new = jax.tree.map(lambda a, b: jnp.where(finite, a, b), new, fallback)
 
-  def agent_observations(self, state: State) -> jax.Array:
-    """(..., num_agents, agent_obs_size) view of ``state.obs``."""
-    return state.obs.reshape(state.obs.shape[:-1]
-                             + (self.num_agents, self.agent_obs_size))
+        r = self.rewards(new)
+        terms = self.terminations(new)
+        res_pos, res_rot = self.arms.residual(arm_qpos, *self.hand_targets(new.data.qpos))
+        nonfinite = jnp.logical_not(finite)
+        terminated = terms["term_ball_edge"] | terms["term_ground"] | terms["term_anchor_low"] | nonfinite
+        truncated = (steps >= cfg.episode_length) & jnp.logical_not(terminated)
+
+        obs = self._agent_obs(new).reshape(-1)
+        prev_obs = jnp.where(jnp.isfinite(state.obs), state.obs, 0.0)
+        obs = jnp.where(finite, obs, prev_obs)
+        keep = finite.astype(jnp.float32)
+        f32 = lambda x: jnp.asarray(x, jnp.float32)
+        metrics = {k: f32(v) * keep for k, v in r.items()}
+        metrics.update(
+            on_target=f32(r["r_target"] > cfg.on_target_threshold) * keep,
+            ik_residual_pos=jnp.where(finite, jnp.max(res_pos), 0.0),
+            ik_residual_rot=jnp.where(finite, jnp.max(res_rot), 0.0),
+            term_nonfinite=f32(nonfinite),
+            truncated=f32(truncated),
+            **{k: f32(v) * keep for k, v in terms.items()},
+        )
+        info.update(
+            truncation=f32(truncated),
+            discard=f32(nonfinite),
+            phase_rewards=self.team_rewards(r) * keep,
+            rng=rng,
+        )
+        # brax's EpisodeWrapper (which marks its states with "episode_done") adds
+        # one to info["steps"] after this step itself; counting here as well would
+        # advance it twice.
+        if "episode_done" not in info:
+            info["steps"] = steps
+        done = f32(terminated | truncated)
+        return state.replace(
+            pipeline_state=new, obs=obs, reward=metrics["r_msac"], done=done, metrics=metrics, info=info
+        )
+
+    def agent_observations(self, state: State) -> jax.Array:
+        """(..., num_agents, agent_obs_size) view of ``state.obs``."""
+        return state.obs.reshape(state.obs.shape[:-1] + (self.num_agents, self.agent_obs_size))
 
 
 def _all_finite(ps: TrayState) -> jax.Array:
-  """Whether the state that everything else derives from is finite."""
-  return (jnp.all(jnp.isfinite(ps.data.qpos)) & jnp.all(jnp.isfinite(ps.data.qvel))
-          & jnp.all(jnp.isfinite(ps.arm_qpos)))
+    """Whether the state that everything else derives from is finite."""
+    return (
+        jnp.all(jnp.isfinite(ps.data.qpos))
+        & jnp.all(jnp.isfinite(ps.data.qvel))
+        & jnp.all(jnp.isfinite(ps.arm_qpos))
+    )
