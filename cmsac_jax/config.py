@@ -61,6 +61,7 @@ class TrainConfig:
 
     seed: int = 0
     num_envs: int = 64
+    # Rounded up to whole chunks (chunk_iterations x num_envs env steps each).
     total_env_steps: int = 200_000
     # G: gradient updates per vectorized env step (all copies step once per iteration).
     updates_per_step: int = 1
