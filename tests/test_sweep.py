@@ -100,3 +100,17 @@ def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():
     assert lines and "memory plan" in lines[0]
     with pytest.raises(ConfigError, match="biggest term is replay"):
         plan_memory(abstract, 1, available=2**10, log=lines.append)
+
+
+def test_sweep_resume_continues_the_whole_sweep(sweep_result, tmp_path):
+    """Half the steps, then --resume to the full length: the same runs as the unbroken sweep."""
+    cfg_full, _, full = sweep_result
+    out = tmp_path / "resumed"
+    half = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}", "train.total_env_steps=320"])
+    train_sweep(half, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
+    resumed = train_sweep(cfg_full, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                          progress=False, plot=False)
+    for a, b in zip(jax.tree.leaves(resumed.state), jax.tree.leaves(full.state)):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    rows = [json.loads(line) for line in (out / "run-001" / "metrics.jsonl").read_text().splitlines()]
+    assert [r["env_steps"] for r in rows] == [0, 160, 320, 480, 640]
