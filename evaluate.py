@@ -110,7 +110,7 @@ def load_run(path: str, step: int | None) -> LoadedRun:
         step = steps[-1]
     elif step not in steps:
         raise EvalError(f"--step {step}: {path} has no checkpoint at that step; it has {', '.join(map(str, steps))}")
-    env = envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
+    env = envs.from_config(cfg.env)
     trainer = make_trainer(cfg, env)
     abstract = trainer.actor_params(jax.eval_shape(trainer.init, jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo)))
     try:
@@ -133,12 +133,6 @@ def _check_shapes(actor, abstract, path, step) -> None:
     want = [tuple(x.shape) for x in jax.tree.leaves(abstract)]
     if got != want:
         raise EvalError(f"--run {path}: checkpoint {step} holds actor shapes {got}, but its config.yaml needs {want}")
-
-
-def make_env(cfg, trajectory: str):
-    import envs
-
-    return envs.make(cfg.env.name, trajectory=trajectory, **dict(cfg.env.params))
 
 
 # --------------------------------------------------------------------------- the compiled evaluation
@@ -332,8 +326,9 @@ def main(argv=None) -> int:
 
 
 def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video, progress=True) -> int:
-    import jax
     from tqdm import tqdm
+
+    import envs
 
     from cmsac_jax.runner import read_metrics
 
@@ -348,7 +343,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
         policy = lambda obs, key, run=run: run.policy(run.actor, obs)
         for t in trajectories:
             bar.set_postfix_str(f"{run.name}: {t}")
-            env = make_env(run.cfg, t)
+            env = envs.from_config(run.cfg.env, t)
             per = evaluate_policy(env, policy, episodes, return_states=video)
             entry["trajectories"][t] = summarize(per)
             if video and video_note is None:
@@ -362,7 +357,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
             bar.update(1)
         if mags:
             bar.set_postfix_str(f"{run.name}: robustness")
-            env = make_env(run.cfg, run.cfg.env.trajectory)
+            env = envs.from_config(run.cfg.env)
             per = evaluate_policy(env, policy, episodes, disturbance=mags)
             for i, m in enumerate(mags):
                 tr = per["target_reward"][i]

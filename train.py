@@ -63,12 +63,6 @@ def load_config(args):
     return cfg, path
 
 
-def make_env(cfg):
-    import envs
-
-    return envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
-
-
 def main(argv=None) -> int:
     args = parse_args(argv)
     from cmsac_jax import config as config_lib
@@ -86,7 +80,9 @@ def main(argv=None) -> int:
         from cmsac_jax.runner import prepare_run_dir
 
         prepare_run_dir(out, args.resume)
-        env = make_env(cfg)
+        import envs
+
+        env = envs.from_config(cfg.env)
         from cmsac_jax.training import Hyperparams, make_trainer
 
         print(f"training {cfg.algo.name} on {cfg.env.name}/{cfg.env.trajectory} into {out}", file=sys.stderr)

@@ -30,7 +30,7 @@ def load_config(path: str, sets: list[str]):
 def make_env(cfg):
     import envs
 
-    return envs.make(cfg.env.name, trajectory=cfg.env.trajectory, **dict(cfg.env.params))
+    return envs.from_config(cfg.env)
 
 
 def timed(fn, *args, repeats: int = 3):

@@ -37,8 +37,15 @@ def make(name: str, trajectory: str = "ellipse", **overrides) -> TrayBalance:
     return env_cls(trajectory, cfg_cls(**overrides))
 
 
+def from_config(env_config, trajectory: str | None = None) -> TrayBalance:
+    """Builds the env a run config's `env` section names (`name`, `trajectory`, `params`);
+    `trajectory` overrides the section's path (evaluation on unseen paths)."""
+    return make(env_config.name, trajectory=trajectory or env_config.trajectory, **dict(env_config.params))
+
+
 __all__ = [
     "make",
+    "from_config",
     "config_class",
     "TRAJECTORIES",
     "TRAINING_TRAJECTORIES",
