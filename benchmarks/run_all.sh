@@ -1,14 +1,31 @@
 #!/usr/bin/env bash
-# Every speed figure of docs/performance.md on one GPU, within 10 minutes. Results land in $1.
+# Every single-GPU speed figure of docs/performance.md, within 10 minutes. Results land in $1
+# (one JSON and one log per benchmark); a benchmark that fails or overruns its share of the
+# time is reported and the next one still runs.
 #   bash benchmarks/run_all.sh runs/bench
-set -euo pipefail
+set -uo pipefail
 out=$(realpath -m "${1:-runs/bench}")
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
+export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$out/gpu.txt" || true
-python3 benchmarks/env_throughput.py --batch-sizes 4096,16384 --steps 100 --out "$out/env_throughput.json"
-python3 benchmarks/update_throughput.py --config configs/paper_ellipse_cmsac.yaml --batch-sizes 512 \
-  --updates 500 --out "$out/update_throughput.json"
-python3 benchmarks/train_e2e.py --config configs/paper_ellipse_cmsac.yaml --chunks 2 --out "$out/train_e2e.json"
-python3 benchmarks/sweep_scaling.py --config configs/paper_ellipse_cmsac.yaml --runs 1,4,16 --chunks 1 --set train.chunk_iterations=50 \
-  --set train.num_envs=256 --set train.buffer_capacity=200000 --out "$out/sweep_scaling.json"
+paper=configs/paper_ellipse_cmsac.yaml
+status=0
+bench() {  # name, seconds allowed, command...
+  local name=$1 limit=$2; shift 2
+  echo "== $name (at most ${limit} s): $*"
+  timeout "$limit" "$@" 2>&1 | grep -v "Failed to import warp" | tee "$out/$name.log"
+  local rc=${PIPESTATUS[0]}
+  [ "$rc" -eq 0 ] || { echo "== $name exited $rc"; status=1; }
+}
+bench env_throughput 120 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 \
+  --out "$out/env_throughput.json"
+bench update_throughput 70 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
+  --updates 1000 --out "$out/update_throughput.json"
+bench train_e2e 130 python3 benchmarks/train_e2e.py --config $paper --chunks 2 --out "$out/train_e2e.json"
+bench sweep_scaling 130 python3 benchmarks/sweep_scaling.py --config $paper --runs 1,4,16 --chunks 1 \
+  --set train.chunk_iterations=50 --set train.num_envs=256 --set train.buffer_capacity=200000 \
+  --out "$out/sweep_scaling.json"
+bench profile_step 120 python3 benchmarks/profile_step.py --config $paper --iterations 20 \
+  --out "$out/profile_step.json"
+exit $status
