@@ -21,8 +21,10 @@ from typing import Any, Callable
 
 import numpy as np
 
-# Headless offscreen rendering for --video; must be set before mujoco is imported.
-os.environ.setdefault("MUJOCO_GL", "egl")
+# Headless offscreen rendering for --video; must be set before mujoco is imported. Only then:
+# with MUJOCO_GL=egl, importing mujoco fails on a machine without libEGL, video or not.
+if "--video" in sys.argv:
+    os.environ.setdefault("MUJOCO_GL", "egl")
 
 EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
 TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")

@@ -105,11 +105,21 @@ def main():
     ap.add_argument("--batch-sizes", default="64,1024,16384")
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--trajectory", default="ellipse")
+    ap.add_argument("--env-set", action="append", default=[], metavar="KEY=VALUE",
+                    help="env config override, e.g. ik_iterations=1 (repeatable)")
     ap.add_argument("--out", default=None, help="write results as JSON here")
     args = ap.parse_args()
     batches = [int(b) for b in args.batch_sizes.split(",")]
 
-    env = envs.make("tray_balance", trajectory=args.trajectory)
+    import yaml
+
+    overrides = {}
+    for item in args.env_set:
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--env-set {item!r}: expected KEY=VALUE, e.g. ik_iterations=1")
+        overrides[key] = yaml.safe_load(value)
+    env = envs.make("tray_balance", trajectory=args.trajectory, **overrides)
     rows = []
     for batch in batches:
         for name, make in (("mjx_step", plain_mjx), ("env_step", full_env)):
@@ -141,6 +151,7 @@ def main():
             n_substeps=env.config.n_substeps,
             dt=env.dt,
             trajectory=args.trajectory,
+            env_overrides=overrides,
         )
         with open(args.out, "w") as f:
             json.dump(dict(meta=meta, results=rows), f, indent=2)

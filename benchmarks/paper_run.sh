@@ -2,6 +2,7 @@
 # A paper-scale run end to end, timed as a user would time it (process start to finish, compile
 # and in-training evaluations included), then its evaluation on every path and under disturbances.
 #   bash benchmarks/paper_run.sh configs/paper_ellipse_cmsac.yaml runs/paper-ellipse-cmsac [--set k=v ...]
+# EVAL=0 skips the evaluation (e.g. to evaluate elsewhere from the run's actor checkpoint).
 set -euo pipefail
 config=${1:?config}; out=${2:?output run folder}; shift 2
 cd "$(dirname "$0")/.."
@@ -20,4 +21,4 @@ timing = {"process_s": t1 - t0, "train_loop_s": s["wall_s"], "first_chunk_s_incl
 json.dump(timing, open(f"{out}/timing.json", "w"), indent=2)
 print(json.dumps(timing, indent=2))
 PY
-python3 evaluate.py --run "$out" --no-progress --out "$out/eval" 2>&1 | grep -v "Failed to import warp"
+[ "${EVAL:-1}" = 0 ] || python3 evaluate.py --run "$out" --no-progress --out "$out/eval" 2>&1 | grep -v "Failed to import warp"
