@@ -4,6 +4,16 @@
 from __future__ import annotations
 
 import dataclasses
+import os
+
+# XLA:CPU (jax 0.10.2, seen on a 2-core machine) at times deadlocks running MJX steps inside a
+# lax.scan at batches of about 500 copies and more: every thread waits and the program never
+# finishes (14 hangs in 19 tries without this flag, none in 8 with it). The flag turns off the
+# CPU backend's concurrency-optimized scheduler; it is read when the CPU backend starts, so it
+# must be set before the first computation. GPU backends ignore it.
+_CPU_FLAG = "--xla_cpu_enable_concurrency_optimized_scheduler=false"
+if "xla_cpu_enable_concurrency_optimized_scheduler" not in os.environ.get("XLA_FLAGS", ""):
+    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + _CPU_FLAG).strip()
 
 from envs.tray_balance import TrayBalance, TrayBalanceConfig, TrayState
 

@@ -399,3 +399,27 @@ def test_every_trajectory_builds_and_starts_its_target_on_the_path(name):
         s.pipeline_state.target[:2], trajectories.PATHS[name](jnp.float32(0.0)), atol=1e-6
     )
     assert s.obs.shape == (env.observation_size,)
+
+
+_LARGE_BATCH_SCAN = """
+import jax, jax.numpy as jnp
+import envs
+from mujoco import mjx
+env = envs.make("tray_balance")
+data = jax.vmap(lambda _: env._data0)(jnp.arange(512))
+step = jax.vmap(lambda d: mjx.step(env.sys, d))
+run = jax.jit(lambda d: jax.lax.scan(lambda d, _: (step(d), None), d, None, length=3)[0])
+jax.block_until_ready(run(data))
+print("finished")
+"""
+
+
+def test_large_batch_scan_finishes_on_cpu():
+    # XLA:CPU deadlocked on this program at times (14 of 19 tries on 2 cores) until envs sets
+    # its workaround flag; a hang shows up here as the timeout, not as a frozen suite.
+    env_vars = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
+    env_vars["JAX_PLATFORMS"] = "cpu"
+    for _ in range(2):
+        out = subprocess.run([sys.executable, "-c", _LARGE_BATCH_SCAN], capture_output=True, text=True,
+                             timeout=240, env=env_vars, cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+        assert out.returncode == 0 and "finished" in out.stdout, out.stderr[-2000:]
