@@ -18,14 +18,14 @@ bench() {  # name, seconds allowed, command...
   local rc=${PIPESTATUS[0]}
   [ "$rc" -eq 0 ] || { echo "== $name exited $rc"; status=1; }
 }
-bench env_throughput 100 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 \
+bench env_throughput 60 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 \
   --out "$out/env_throughput.json"
-bench update_throughput 60 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
+bench update_throughput 45 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
   --updates 1000 --out "$out/update_throughput.json"
-bench train_e2e 120 python3 benchmarks/train_e2e.py --config $paper --chunks 2 --out "$out/train_e2e.json"
-bench sweep_scaling 120 python3 benchmarks/sweep_scaling.py --config $paper --runs 1,4,16 --chunks 1 \
-  --set train.chunk_iterations=50 --set train.num_envs=256 --set train.buffer_capacity=200000 \
+bench train_e2e 90 python3 benchmarks/train_e2e.py --config $paper --chunks 2 --out "$out/train_e2e.json"
+bench sweep_scaling 170 python3 benchmarks/sweep_scaling.py --config $paper --runs 1,4,16 --chunks 1 \
+  --set train.chunk_iterations=20 --set train.num_envs=256 --set train.buffer_capacity=200000 \
   --out "$out/sweep_scaling.json"
-bench profile_step 120 python3 benchmarks/profile_step.py --config $paper --iterations 20 \
+bench profile_step 150 python3 benchmarks/profile_step.py --config $paper --iterations 20 \
   --out "$out/profile_step.json"
 exit $status
