@@ -33,6 +33,16 @@ def make_env(cfg):
     return envs.from_config(cfg.env)
 
 
+def trainer_for(path: str, sets: list[str]):
+    """(cfg, env, trainer, hyperparams) of a config with --set overrides; updates start at once
+    (train.learning_starts=0), so every timed chunk does its gradient updates."""
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    cfg = load_config(path, list(sets) + ["train.learning_starts=0"])
+    env = make_env(cfg)
+    return cfg, env, make_trainer(cfg, env), Hyperparams.from_config(cfg.algo)
+
+
 def timed(fn, *args, repeats: int = 3):
     """(first call seconds incl. compile, best later call seconds, last output)."""
     t = time.perf_counter()

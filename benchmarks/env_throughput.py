@@ -111,14 +111,15 @@ def main():
     args = ap.parse_args()
     batches = [int(b) for b in args.batch_sizes.split(",")]
 
-    import yaml
+    from cmsac_jax.config import ConfigError, parse_override
 
     overrides = {}
     for item in args.env_set:
-        key, sep, value = item.partition("=")
-        if not sep:
-            raise SystemExit(f"--env-set {item!r}: expected KEY=VALUE, e.g. ik_iterations=1")
-        overrides[key] = yaml.safe_load(value)
+        try:
+            key, value = parse_override(item)
+        except ConfigError:
+            raise SystemExit(f"--env-set {item!r}: expected KEY=VALUE, e.g. --env-set ik_iterations=1") from None
+        overrides[key] = value
     env = envs.make("tray_balance", trajectory=args.trajectory, **overrides)
     rows = []
     for batch in batches:

@@ -51,13 +51,10 @@ def time_loop(cfg, env, num_runs: int | None, chunks: int) -> dict:
     batched = num_runs is not None
     mesh = parallel.make_mesh(cfg.train, num_runs)
     if batched:
-        fns = jax.vmap(trainer.init, in_axes=(0, None)), jax.vmap(trainer.chunk), jax.vmap(trainer.evaluate)
-        args = (jax.random.split(jax.random.PRNGKey(0), num_runs), hp)
+        args = (jax.random.split(jax.random.PRNGKey(0), num_runs), parallel.repeat_runs(hp, num_runs))
     else:
-        fns = trainer.init, trainer.chunk, trainer.evaluate
         args = (jax.random.PRNGKey(0), hp)
-    shardings = parallel.state_shardings(mesh, jax.eval_shape(fns[0], *args), batched)
-    init, run_chunk, _ = parallel.jit_loop(mesh, shardings, batched, *fns)
+    _, _, init, run_chunk, _ = parallel.compile_loop(mesh, trainer, batched, args)
     state = jax.block_until_ready(init(*args))
     t = time.perf_counter()
     compiled = run_chunk.lower(state).compile()

@@ -28,7 +28,7 @@ import time
 import jax
 import jax.numpy as jnp
 
-from common import load_config, make_env, report
+from common import report, trainer_for
 
 
 def timed_scan(body, carry, iterations: int) -> float:
@@ -53,13 +53,9 @@ def main():
     args = ap.parse_args()
     from cmsac_jax.acting import where_copies
     from cmsac_jax.phases import estimate_returns
-    from cmsac_jax.replay import insert
-    from cmsac_jax.training import Hyperparams, make_trainer
+    from cmsac_jax.replay import Transition, insert
 
-    cfg = load_config(args.config, args.set + ["train.learning_starts=0"])
-    env = make_env(cfg)
-    trainer = make_trainer(cfg, env)
-    hp = Hyperparams.from_config(cfg.algo)
+    cfg, env, trainer, hp = trainer_for(args.config, args.set)
     n, k = cfg.train.num_envs, args.iterations
     state = jax.block_until_ready(trainer.init(jax.random.PRNGKey(0), hp))
     # a full buffer: sampling sees its real size
@@ -93,8 +89,6 @@ def main():
         return obs + 1e-9 * jnp.sum(a), key
 
     def replay_insert(c):
-        from cmsac_jax.replay import Transition
-
         rep, x = c
         t = Transition(obs=es.obs + x, action=action, phase_rewards=jnp.zeros((n, trainer.num_phases)),
                        next_obs=es.obs, terminated=jnp.zeros(n), valid=jnp.ones(n))

@@ -15,7 +15,7 @@ import time
 import jax
 import numpy as np
 
-from common import load_config, make_env, report
+from common import report, trainer_for
 
 
 def main():
@@ -27,12 +27,8 @@ def main():
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.sweep import memory_terms
-    from cmsac_jax.training import Hyperparams, make_trainer
 
-    cfg = load_config(args.config, args.set + ["train.learning_starts=0"])
-    env = make_env(cfg)
-    trainer = make_trainer(cfg, env)
-    hp = Hyperparams.from_config(cfg.algo)
+    cfg, env, trainer, hp = trainer_for(args.config, args.set)
     init = jax.jit(jax.vmap(trainer.init, in_axes=(0, None)))
     chunk = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0)
     rows = []

@@ -11,7 +11,7 @@ import time
 
 import jax
 
-from common import load_config, make_env, report
+from common import report, trainer_for
 
 
 def main():
@@ -22,12 +22,8 @@ def main():
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.runner import num_chunks, steps_per_chunk
-    from cmsac_jax.training import Hyperparams, make_trainer
 
-    cfg = load_config(args.config, args.set + ["train.learning_starts=0"])
-    env = make_env(cfg)
-    trainer = make_trainer(cfg, env)
-    hp = Hyperparams.from_config(cfg.algo)
+    cfg, env, trainer, hp = trainer_for(args.config, args.set)
     t = time.perf_counter()
     state = jax.block_until_ready(trainer.init(jax.random.PRNGKey(0), hp))
     init_s = time.perf_counter() - t

@@ -25,7 +25,7 @@ can resume on another device count as long as the shapes (and these divisibility
 from __future__ import annotations
 
 import math
-from typing import Any, Callable, Sequence
+from typing import Any, Sequence
 
 import jax
 import numpy as np
@@ -101,10 +101,26 @@ def with_shardings(abstract: Any, shardings: Any) -> Any:
     return jax.tree.map(lambda x, s: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=s), abstract, shardings)
 
 
-def jit_loop(mesh: Mesh, shardings: Any, batched: bool, init: Callable, chunk: Callable, evaluate: Callable):
-    """`init`, `run_chunk` (state donated) and `evaluate`, compiled for the mesh's layout."""
+def repeat_runs(tree: Any, num_runs: int) -> Any:
+    """`tree` stacked `num_runs` times along a new leading run axis (the same values per run)."""
+    return jax.tree.map(lambda x: np.stack([np.asarray(x)] * num_runs), tree)
+
+
+def compile_loop(mesh: Mesh, trainer: Any, batched: bool, init_args: tuple) -> tuple:
+    """The trainer's `init`, `run_chunk` (state donated) and `evaluate`, vmapped over a leading
+    run axis for a sweep (`batched`), jitted for the mesh's layout.
+
+    init_args: what `init` takes (a key and Hyperparams; stacked along the run axis in a sweep).
+    Returns (abstract state, state shardings, init, run_chunk, evaluate).
+    """
+    fns = (trainer.init, trainer.chunk, trainer.evaluate)
+    init, chunk, evaluate = [jax.vmap(f) for f in fns] if batched else fns
+    abstract = jax.eval_shape(init, *init_args)
+    shardings = state_shardings(mesh, abstract, batched)
     run = per_run(mesh, batched)
     return (
+        abstract,
+        shardings,
         jax.jit(init, out_shardings=shardings),
         jax.jit(chunk, in_shardings=(shardings,), out_shardings=(shardings, run), donate_argnums=0),
         jax.jit(evaluate, in_shardings=(shardings, run), out_shardings=run),

@@ -198,20 +198,16 @@ def train_runs(
     if batched:
         stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
         init_args = (stack(init_keys), stack(hps))
-        init, chunk, evaluate = jax.vmap(trainer.init), jax.vmap(trainer.chunk), jax.vmap(trainer.evaluate)
         actor_params = jax.vmap(trainer.actor_params)
         unstack = lambda tree, i: jax.tree.map(lambda x: x[i], tree)
         eval_keys = lambda steps: np.stack([jax.random.fold_in(k, steps) for k in eval_roots])
     else:
         init_args = (init_keys[0], hps[0])
-        init, chunk, evaluate = trainer.init, trainer.chunk, trainer.evaluate
         actor_params = trainer.actor_params
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
-    abstract = jax.eval_shape(init, *init_args)
-    shardings = parallel.state_shardings(mesh, abstract, batched)
-    init, run_chunk, evaluate = parallel.jit_loop(mesh, shardings, batched, init, chunk, evaluate)
+    abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args)
     if before_compile is not None:
         before_compile(abstract)
 

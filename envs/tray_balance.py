@@ -123,17 +123,10 @@ class TrayBalanceConfig:
             )
 
     def scene_params(self) -> scene.SceneParams:
-        return scene.SceneParams(
-            tray_half=self.tray_half,
-            tray_half_thickness=self.tray_half_thickness,
-            tray_mass=self.tray_mass,
-            ball_radius=self.ball_radius,
-            ball_mass=self.ball_mass,
-            start_height=self.start_height,
-            physics_dt=self.physics_dt,
-            solver_iterations=self.solver_iterations,
-            ls_iterations=self.ls_iterations,
-        )
+        """The scene's share of this config: the SceneParams fields this config also has, by name
+        (the humanoids' proportions keep SceneParams' defaults)."""
+        shared = {f.name for f in dataclasses.fields(scene.SceneParams)} & {f.name for f in dataclasses.fields(self)}
+        return scene.SceneParams(**{k: getattr(self, k) for k in shared})
 
 
 @struct.dataclass
