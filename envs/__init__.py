@@ -8,7 +8,7 @@ import os
 
 # XLA:CPU (jax 0.10.2, seen on a 2-core machine) at times deadlocks running MJX steps inside a
 # lax.scan at batches of about 500 copies and more: every thread waits and the program never
-# finishes (14 hangs in 19 tries without this flag, none in 8 with it). The flag turns off the
+# finishes (most tries at 500-1024 copies without this flag, none with it). The flag turns off the
 # CPU backend's concurrency-optimized scheduler; it is read when the CPU backend starts, so it
 # must be set before the first computation. GPU backends ignore it.
 _CPU_FLAG = "--xla_cpu_enable_concurrency_optimized_scheduler=false"

@@ -415,7 +415,7 @@ print("finished")
 
 
 def test_large_batch_scan_finishes_on_cpu():
-    # XLA:CPU deadlocked on this program at times (14 of 19 tries on 2 cores) until envs sets
+    # XLA:CPU deadlocked on this program at times (most tries, on 2 cores) until envs sets
     # its workaround flag; a hang shows up here as the timeout, not as a frozen suite.
     env_vars = {k: v for k, v in os.environ.items() if k != "XLA_FLAGS"}
     env_vars["JAX_PLATFORMS"] = "cpu"
