@@ -1,23 +1,36 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
-# against the default in the same call. Results land in $1.
+# against the default in the same call. Results land in $1. GROUPS (default "env updates")
+# picks which groups run.
 #   bash benchmarks/levers.sh runs/levers
+#   GROUPS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
 out=$(realpath -m "${1:-runs/levers}")
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 paper=configs/paper_ellipse_cmsac.yaml
+groups=${GROUPS:-env updates}
+envb() {  # name, then --env-set assignments for the variant
+  local name=$1; shift
+  echo "== env: $name"
+  local sets=()
+  for s in "$@"; do sets+=(--env-set "$s"); done
+  timeout 90 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 "${sets[@]}" \
+    --out "$out/env_$name.json" 2>&1 | grep -E "^ *[0-9]|rror"
+}
 upd() {  # name, then env assignments for the variant
   local name=$1; shift
   echo "== updates: $name"
   env "$@" timeout 60 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 --updates 1000 \
     --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror"
 }
-echo "== env: ik_iterations=1"
-timeout 60 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 --env-set ik_iterations=1 \
-  --out "$out/env_ik1.json" 2>&1 | grep -E "^ *[0-9]|rror"
-upd default
-upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
-upd highest JAX_DEFAULT_MATMUL_PRECISION=highest
-upd tf32 JAX_DEFAULT_MATMUL_PRECISION=tensorfloat32
+if [[ " $groups " == *" env "* ]]; then
+  envb default
+  envb solver_4_8 solver_iterations=4 ls_iterations=8
+  envb solver_2_4_ik1 solver_iterations=2 ls_iterations=4 ik_iterations=1
+fi
+if [[ " $groups " == *" updates "* ]]; then
+  upd default
+  upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
+fi

@@ -32,8 +32,8 @@ class SceneParams:
     ball_mass: float = 0.1  # kg
     start_height: float = 0.95  # tray centre at reset (m)
     physics_dt: float = 0.004  # s
-    solver_iterations: int = 4
-    ls_iterations: int = 8
+    solver_iterations: int = 2
+    ls_iterations: int = 4
     # Humanoids stand this far from the tray centre, facing it.
     body_distance: float = 0.7
     shoulder_height: float = 1.35

@@ -51,8 +51,8 @@ class TrayBalanceConfig:
     action_scale: float = 100.0  # N per unit action
     n_substeps: int = 5  # physics steps per control step (50 Hz)
     physics_dt: float = 0.004  # s
-    solver_iterations: int = 4
-    ls_iterations: int = 8
+    solver_iterations: int = 2  # see docs/environment.md: 2/4 matches a converged solve
+    ls_iterations: int = 4
     tray_mass: float = 5.5  # kg: 13.5 N per anchor, 13.5% of range
     tray_half: float = 0.4  # m: the tray is 0.8 x 0.8
     tray_half_thickness: float = 0.01  # m: 0.02 thick

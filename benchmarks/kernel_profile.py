@@ -1,0 +1,102 @@
+"""Which device kernels one part of the training iteration launches, and how long each takes.
+
+Traces `--repeats` repeats of a part inside one compiled scan with `jax.profiler`, reads the
+trace back (`jax.profiler.ProfileData`) and groups the device events by HLO op name:
+launches per repeat, total microseconds per repeat and share of the busy time. On a GPU these
+are the CUDA kernels (and copies) of the device plane; on a CPU, the XLA thunks.
+
+  updates    one iteration's G gradient updates (trainer.learn) on a full buffer at the config's
+             sizes; figures are per update (the iteration's one draw of J_k reset states included)
+  env_step   the full env step of num_envs copies; figures are per step
+
+  python benchmarks/kernel_profile.py --part updates --config configs/paper_ellipse_cmsac.yaml \
+      --out runs/bench/kernels_updates.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import glob
+import os
+import tempfile
+
+import jax
+import jax.numpy as jnp
+
+from common import report, trainer_for
+
+
+def device_events(trace_dir: str):
+    """(name, duration_us) of every device kernel/copy event in the newest trace under trace_dir."""
+    from jax.profiler import ProfileData
+
+    path = sorted(glob.glob(os.path.join(trace_dir, "**", "*.xplane.pb"), recursive=True))[-1]
+    data = ProfileData.from_file(path)
+    gpu = [p for p in data.planes if p.name.startswith("/device:GPU")]
+    events = []
+    if gpu:
+        for line in gpu[0].lines:
+            if "stream" not in line.name.lower() or "xla ops" in line.name.lower():
+                continue
+            for e in line.events:
+                stats = dict(e.stats)
+                events.append((str(stats.get("hlo_op", e.name)), e.duration_ns / 1e3))
+    else:
+        for plane in data.planes:
+            for line in plane.lines:
+                for e in line.events:
+                    stats = dict(e.stats)
+                    if "hlo_op" in stats and not e.name.startswith("end:"):
+                        events.append((str(stats["hlo_op"]), e.duration_ns / 1e3))
+    return events
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--part", choices=("updates", "env_step"), default="updates")
+    ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--repeats", type=int, default=10)
+    ap.add_argument("--top", type=int, default=40)
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    cfg, env, trainer, hp = trainer_for(args.config, args.set)
+    state = jax.block_until_ready(trainer.init(jax.random.PRNGKey(0), hp))
+    replay = state.replay.replace(size=jnp.asarray(state.replay.capacity, jnp.int32))
+
+    if args.part == "updates":
+        def body(c):
+            lr, key = c
+            key, sub = jax.random.split(key)
+            return trainer.learn(lr, replay, sub, hp)[0], key
+        carry = (state.learner, jax.random.PRNGKey(1))
+    else:
+        action = jnp.zeros((cfg.train.num_envs, env.action_size))
+        body = lambda s: jax.vmap(env.step)(s, action)
+        carry = state.env_state
+
+    run = jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=args.repeats)[0])
+    jax.block_until_ready(run(carry))
+    trace_dir = tempfile.mkdtemp(prefix="kernel_profile_")
+    with jax.profiler.trace(trace_dir):
+        jax.block_until_ready(run(carry))
+    events = device_events(trace_dir)
+    per = args.repeats * (cfg.train.updates_per_step if args.part == "updates" else 1)
+    by_op = collections.defaultdict(lambda: [0, 0.0])
+    for name, us in events:
+        by_op[name][0] += 1
+        by_op[name][1] += us
+    busy = sum(us for _, us in events)
+    rows = [{"op": name, "launches": n / per, "us": us / per, "share": us / max(busy, 1e-9)}
+            for name, (n, us) in sorted(by_op.items(), key=lambda kv: -kv[1][1])]
+    unit = "update" if args.part == "updates" else "step"
+    total = {"unit": unit, "launches": len(events) / per, "busy_us": busy / per, "ops": len(by_op)}
+    print(f"{args.part}: {total['launches']:.1f} device events and {total['busy_us']:.1f} us busy per {unit}, "
+          f"{len(by_op)} distinct ops")
+    report(f"device kernels per {unit} ({cfg.algo.name}, batch {cfg.algo.batch_size}, "
+           f"{cfg.train.num_envs} envs)", rows[: args.top], args.out, {"total": total, "all_ops": rows})
+
+
+if __name__ == "__main__":
+    main()

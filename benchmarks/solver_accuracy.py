@@ -1,0 +1,113 @@
+"""How far the tray and ball move from a converged contact solve when the MJX solver gets fewer
+iterations: the lever "MJX solver iterations" measured, not assumed.
+
+From `--copies` states spread over the task (reset states driven `--warmup` control steps by
+random forces around hover), every setting and a reference (`--ref`, iterations and line-search
+iterations, run to convergence) take the same `--steps` control steps under the same random
+forces. Reported per setting, over copies that stayed alive in the reference:
+
+  ball_1step_mm     ball position in the tray frame after ONE control step, max error (mm)
+  ball_vel_1step    ball velocity in the tray frame after one control step, max error (mm/s)
+  ball_drift_mm     ball position in the tray frame after --steps control steps, mean error (mm)
+  tray_drift_mm     tray position after --steps control steps, mean error (mm)
+  steps_per_s       control steps/s of the physics alone (`env.physics_step`) on these states
+
+  python benchmarks/solver_accuracy.py --settings 4/8,2/4,1/8,1/4 --out runs/bench/solver_accuracy.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import jax
+import jax.numpy as jnp
+
+from common import report
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--settings", default="4/8,2/8,2/4,1/8,1/4", help="iterations/ls_iterations, comma-separated")
+    ap.add_argument("--ref", default="50/50")
+    ap.add_argument("--copies", type=int, default=256)
+    ap.add_argument("--warmup", type=int, default=40)
+    ap.add_argument("--steps", type=int, default=25)
+    ap.add_argument("--noise", type=float, default=0.3, help="random force around hover, in action units")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    import envs
+    from brax import math as bmath
+
+    def parse(s):
+        it, ls = s.split("/")
+        return int(it), int(ls)
+
+    def make(setting):
+        it, ls = setting
+        return envs.make("tray_balance", trajectory="ellipse", solver_iterations=it, ls_iterations=ls)
+
+    ref_env = make(parse(args.ref))
+    cfg, n = ref_env.config, args.copies
+    up = (cfg.tray_mass + cfg.ball_mass) * 9.81 / 4 / cfg.action_scale
+    hover = jnp.tile(jnp.array([0.0, 0.0, up]), (4, 1))  # (4, 3) action units
+
+    def forces(key, steps):
+        noise = jax.random.uniform(key, (steps, n, 4, 3), minval=-1.0, maxval=1.0)
+        return cfg.action_scale * (hover + args.noise * noise)
+
+    def ball_in_tray(data):
+        qpos, qvel = data.qpos, data.qvel
+        rot = jax.vmap(bmath.quat_to_3x3)(qpos[:, 3:7])
+        pos = jnp.einsum("nji,nj->ni", rot, qpos[:, 7:10] - qpos[:, 0:3])
+        vel = jnp.einsum("nji,nj->ni", rot, qvel[:, 6:9] - qvel[:, 0:3])
+        return pos, vel
+
+    def rollout(env):
+        def run(data, f):
+            def body(d, fk):
+                d = jax.vmap(env.physics_step)(d, fk)
+                return d, d
+            return jax.lax.scan(body, data, f)[1]
+        return jax.jit(run)
+
+    k_reset, k_warm, k_test = jax.random.split(jax.random.PRNGKey(args.seed), 3)
+    start = jax.vmap(ref_env.reset)(jax.random.split(k_reset, n)).pipeline_state.data
+    warm = rollout(ref_env)(start, forces(k_warm, args.warmup))
+    data = jax.tree.map(lambda x: x[-1], warm)  # diverse states
+    f = forces(k_test, args.steps)
+    ref = rollout(ref_env)(data, f)
+    alive = jax.vmap(lambda q: jnp.all(jnp.isfinite(q)))(ref.qpos[-1])
+    # the reference copies that kept the ball on the tray all along (no termination)
+    ref_pos, ref_vel = jax.vmap(ball_in_tray)(ref)
+    on_tray = jnp.all(jnp.max(jnp.abs(ref_pos[..., :2]), axis=-1) < cfg.tray_half - cfg.edge_margin, axis=0)
+    keep = alive & on_tray
+    print(f"{int(jnp.sum(keep))} of {n} copies kept the ball on the tray in the reference", flush=True)
+
+    rows = []
+    for s in [args.ref] + args.settings.split(","):
+        env = make(parse(s))
+        run = rollout(env)
+        out = jax.block_until_ready(run(data, f))
+        t = time.perf_counter()
+        out = jax.block_until_ready(run(data, f))
+        elapsed = time.perf_counter() - t
+        pos, vel = jax.vmap(ball_in_tray)(out)
+        err1 = jnp.linalg.norm(pos[0] - ref_pos[0], axis=-1)
+        errv = jnp.linalg.norm(vel[0] - ref_vel[0], axis=-1)
+        drift = jnp.linalg.norm(pos[-1] - ref_pos[-1], axis=-1)
+        tray = jnp.linalg.norm(out.qpos[-1, :, 0:3] - ref.qpos[-1, :, 0:3], axis=-1)
+        w = keep.astype(jnp.float32)
+        mean = lambda x: float(jnp.sum(x * w) / jnp.maximum(jnp.sum(w), 1))
+        mx = lambda x: float(jnp.max(jnp.where(keep, x, 0.0)))
+        rows.append({"setting": s, "ball_1step_mm": 1e3 * mx(err1), "ball_vel_1step": 1e3 * mx(errv),
+                     "ball_drift_mm": 1e3 * mean(drift), "tray_drift_mm": 1e3 * mean(tray),
+                     "steps_per_s": n * args.steps / elapsed})
+        print(rows[-1], flush=True)
+    report(f"MJX solver iterations/ls_iterations vs {args.ref}: {n} copies, {args.steps} control steps",
+           rows, args.out, {"copies_kept": int(jnp.sum(keep))})
+
+
+if __name__ == "__main__":
+    main()
