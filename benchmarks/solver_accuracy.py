@@ -6,13 +6,12 @@ random forces around hover), every setting and a reference (`--ref`, iterations 
 iterations, run to convergence) take the same `--steps` control steps under the same random
 forces. Reported per setting, over copies that stayed alive in the reference:
 
-  ball_1step_mm     ball position in the tray frame after ONE control step, max error (mm)
-  ball_vel_1step    ball velocity in the tray frame after one control step, max error (mm/s)
   ball_drift_mm     ball position in the tray frame after --steps control steps, mean error (mm)
+  ball_drift_max_mm the same, largest over copies (mm)
   tray_drift_mm     tray position after --steps control steps, mean error (mm)
   steps_per_s       control steps/s of the physics alone (`env.physics_step`) on these states
 
-  python benchmarks/solver_accuracy.py --settings 4/8,2/4,1/8,1/4 --out runs/bench/solver_accuracy.json
+  python benchmarks/solver_accuracy.py --out runs/bench/solver_accuracy.json
 """
 
 from __future__ import annotations
@@ -28,12 +27,12 @@ from common import report
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--settings", default="4/8,2/8,2/4,1/8,1/4", help="iterations/ls_iterations, comma-separated")
+    ap.add_argument("--settings", default="4/8,3/6,2/4,2/3,1/4", help="iterations/ls_iterations, comma-separated")
     ap.add_argument("--ref", default="50/50")
     ap.add_argument("--copies", type=int, default=256)
-    ap.add_argument("--warmup", type=int, default=40)
-    ap.add_argument("--steps", type=int, default=25)
-    ap.add_argument("--noise", type=float, default=0.3, help="random force around hover, in action units")
+    ap.add_argument("--warmup", type=int, default=25)
+    ap.add_argument("--steps", type=int, default=50)
+    ap.add_argument("--noise", type=float, default=0.1, help="random force around hover, in action units")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
@@ -80,7 +79,7 @@ def main():
     ref = rollout(ref_env)(data, f)
     alive = jax.vmap(lambda q: jnp.all(jnp.isfinite(q)))(ref.qpos[-1])
     # the reference copies that kept the ball on the tray all along (no termination)
-    ref_pos, ref_vel = jax.vmap(ball_in_tray)(ref)
+    ref_pos, _ = jax.vmap(ball_in_tray)(ref)
     on_tray = jnp.all(jnp.max(jnp.abs(ref_pos[..., :2]), axis=-1) < cfg.tray_half - cfg.edge_margin, axis=0)
     keep = alive & on_tray
     print(f"{int(jnp.sum(keep))} of {n} copies kept the ball on the tray in the reference", flush=True)
@@ -93,19 +92,18 @@ def main():
         t = time.perf_counter()
         out = jax.block_until_ready(run(data, f))
         elapsed = time.perf_counter() - t
-        pos, vel = jax.vmap(ball_in_tray)(out)
-        err1 = jnp.linalg.norm(pos[0] - ref_pos[0], axis=-1)
-        errv = jnp.linalg.norm(vel[0] - ref_vel[0], axis=-1)
+        pos, _ = jax.vmap(ball_in_tray)(out)
         drift = jnp.linalg.norm(pos[-1] - ref_pos[-1], axis=-1)
         tray = jnp.linalg.norm(out.qpos[-1, :, 0:3] - ref.qpos[-1, :, 0:3], axis=-1)
         w = keep.astype(jnp.float32)
         mean = lambda x: float(jnp.sum(x * w) / jnp.maximum(jnp.sum(w), 1))
         mx = lambda x: float(jnp.max(jnp.where(keep, x, 0.0)))
-        rows.append({"setting": s, "ball_1step_mm": 1e3 * mx(err1), "ball_vel_1step": 1e3 * mx(errv),
-                     "ball_drift_mm": 1e3 * mean(drift), "tray_drift_mm": 1e3 * mean(tray),
+        rows.append({"setting": s, "ball_drift_mm": 1e3 * mean(drift), "ball_drift_max_mm": 1e3 * mx(drift),
+                     "tray_drift_mm": 1e3 * mean(tray),
                      "steps_per_s": n * args.steps / elapsed})
         print(rows[-1], flush=True)
-    report(f"MJX solver iterations/ls_iterations vs {args.ref}: {n} copies, {args.steps} control steps",
+    report(f"MJX solver iterations/ls_iterations vs {args.ref}: {int(jnp.sum(keep))} of {n} copies "
+           f"(ball kept on the tray), {args.steps} control steps",
            rows, args.out, {"copies_kept": int(jnp.sum(keep))})
 
 
