@@ -52,7 +52,6 @@ def main():
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.acting import where_copies
-    from cmsac_jax.networks import join_agents, split_agents
     from cmsac_jax.phases import estimate_returns
     from cmsac_jax.replay import Transition, insert
 
@@ -101,9 +100,7 @@ def main():
     def estimate(c):
         lr, key = c
         key, sub = jax.random.split(key)
-        nets = trainer.nets
-        acts, _ = nets.sample_actions(lr.actor_params, split_agents(init_obs, nets.num_agents), sub)
-        j = estimate_returns(nets.q_values(lr.critic_params, init_obs, join_agents(acts)))
+        j = estimate_returns(trainer.nets, lr.critic_params, lr.actor_params, init_obs, sub)
         lr = lr.replace(log_alpha=lr.log_alpha + 1e-9 * jnp.sum(j))
         return lr, key
 

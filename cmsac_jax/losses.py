@@ -1,8 +1,4 @@
-"""The losses (paper Eqs. 1-3 and 8) as plain functions of network outputs and a batch.
-
-The trainer runs each network once per update over every row it needs (see `training.py`),
-so these take what the networks produced (Q values, sampled actions and their log-probs), not
-parameters; only the actor loss queries the critics itself, on joint actions it builds.
+"""The three losses as plain functions of params and a batch (paper Eqs. 1-3 and 8).
 
 Shapes: A = num_agents, P = learner phases (1 for MSAC), B = batch size.
 Every row of a batch is weighted by its `valid` flag (see `replay.py`), so discarded
@@ -14,7 +10,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from cmsac_jax.networks import Networks, Params, join_agents
+from cmsac_jax.networks import Networks, Params, join_agents, split_agents
 from cmsac_jax.replay import Transition
 
 
@@ -24,62 +20,87 @@ def _row_weights(batch: Transition) -> jax.Array:
 
 
 def critic_target(
-    next_q: jax.Array,
-    next_log_prob: jax.Array,
+    nets: Networks,
+    target_critic_params: Params,
+    actor_params: Params,
     log_alpha: jax.Array,
     batch: Transition,
     rewards: jax.Array,
     gamma: jax.Array,
+    key: jax.Array,
     entropy_weights: jax.Array | None = None,
 ) -> jax.Array:
     """Eq. 3 per agent and phase: y_{i,k} = r_k + gamma (1 - terminated) (min_j Q^target_{i,k,j}(s', a')
     - alpha_i log pi_i(a'_i | s'_i)), a' sampled from every agent's current policy.
 
-    next_q: `(A, P, 2, B)` target critics at (s', a'); next_log_prob: `(A, B)` log pi_i(a'_i | s'_i).
     Truncated transitions carry terminated = 0, so they bootstrap; terminations do not.
     rewards: `(B, P)`. entropy_weights: `(P,)` scales the entropy bonus per phase (None: all
     ones, Eq. 3 as written; 0 makes that phase's critic a plain reward critic).
     Returns `(A, P, B)`, gradients stopped.
     """
+    next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
+    next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
+    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
     alpha = jnp.exp(log_alpha)  # (A,)
     w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
-    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]
+    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
     target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
     return jax.lax.stop_gradient(target)
 
 
-def critic_loss(q: jax.Array, target: jax.Array, batch: Transition) -> tuple[jax.Array, dict]:
-    """Eq. 2 per agent and phase: the valid-weighted mean squared TD error, summed over twins.
+def critic_loss(
+    critic_params: Params,
+    nets: Networks,
+    target_critic_params: Params,
+    actor_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    rewards: jax.Array,
+    phase_mask: jax.Array,
+    gamma: jax.Array,
+    key: jax.Array,
+    entropy_weights: jax.Array | None = None,
+) -> tuple[jax.Array, dict]:
+    """Eq. 2/3 per agent, phase and twin; Eq. 8 through `phase_mask`.
 
-    q: `(A, P, 2, B)` the critics at (s, a); target: `(A, P, B)` from `critic_target`.
-    Returns `(A, P)` losses (each depends only on its own critics; Eq. 8's phase mask is applied
-    by the trainer to this vector's gradient) and aux metrics.
+    rewards: `(B, P)` learner rewards (the env's phase rewards, or the MSAC combination).
+    phase_mask: `(A, P)` 1.0 where that agent's phase critics are trained this step ("selected":
+    a one-hot of the selected phase; "all": ones); a mask keeps the shapes static.
+    The targets come from `critic_target`.
+    Returns the loss (summed over agents, phases and twins; each critic's gradient is its own)
+    and aux metrics.
     """
+    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key,
+                           entropy_weights)
+    q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
     sq_err = jnp.square(q - target[:, :, None, :])
     per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)
-    return jnp.sum(per_critic, axis=-1), {"q/mean": jnp.mean(q)}
+    per_phase = jnp.sum(per_critic, axis=-1) * phase_mask  # (A, P)
+    num_trained = jnp.maximum(jnp.sum(phase_mask), 1.0)
+    aux = {"loss/critic": jnp.sum(per_phase) / num_trained, "q/mean": jnp.mean(q)}
+    return jnp.sum(per_phase), aux
 
 
 def actor_loss(
-    actions: jax.Array,
-    log_prob: jax.Array,
+    actor_params: Params,
     nets: Networks,
     critic_params: Params,
     log_alpha: jax.Array,
     batch: Transition,
     phase: jax.Array,
+    key: jax.Array,
 ) -> tuple[jax.Array, dict]:
     """Eq. 1 with Q replaced by the selected phase's min-twin critic (Sec. 4.3).
 
-    actions: `(A, B, act)` reparameterized samples of every agent's policy at its own
-    observations in batch.obs, log_prob: `(A, B)` their log-probabilities (differentiate this
-    loss through both). phase: int `(A,)` the phase selected for each agent.
+    phase: int `(A,)` the phase selected for each agent.
     Agent i's loss is mean_b[alpha_i log pi_i(a_i|s_i) - min_j Q_{i,phase_i,j}(s, a)], where a
-    holds agent i's sample and the OTHER agents' samples with gradients stopped (so agent i's
-    actor is trained only through its own action, and the critic is queried on current-policy
-    joint actions, as in the target).
+    holds agent i's reparameterized sample and the OTHER agents' fresh samples from their
+    current policies with gradients stopped (so agent i's actor is trained only through its
+    own action, and the critic is queried on current-policy joint actions, as in the target).
     Returns the loss summed over agents and aux (with the per-agent log-probs `(A, B)`).
     """
+    obs_agents = split_agents(batch.obs, nets.num_agents)  # (A, B, agent_obs)
+    actions, log_prob = nets.sample_actions(actor_params, obs_agents, key)  # (A, B, act), (A, B)
     frozen = jax.lax.stop_gradient(actions)
     own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
     joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)

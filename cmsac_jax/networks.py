@@ -60,13 +60,6 @@ def tanh_gaussian_log_prob(pre_tanh: jax.Array, mean: jax.Array, log_std: jax.Ar
     return jnp.sum(normal - log_det, axis=-1)
 
 
-def tanh_sample(mean: jax.Array, log_std: jax.Array, noise: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """tanh(mean + std * noise) and its log-probability (summed over the last axis): the
-    reparameterized sample, differentiable in mean and log_std."""
-    pre_tanh = mean + jnp.exp(log_std) * noise
-    return jnp.tanh(pre_tanh), tanh_gaussian_log_prob(pre_tanh, mean, log_std)
-
-
 @dataclass(frozen=True)
 class Networks:
     """Static description of the networks; methods are pure functions of params and inputs."""
@@ -109,7 +102,8 @@ class Networks:
         """Reparameterized samples: actions `(num_agents, ..., agent_action)` in (-1, 1) and
         their log-probabilities `(num_agents, ...)`."""
         mean, log_std = self.actor_dist(actor_params, obs)
-        return tanh_sample(mean, log_std, jax.random.normal(key, mean.shape))
+        pre_tanh = mean + jnp.exp(log_std) * jax.random.normal(key, mean.shape)
+        return jnp.tanh(pre_tanh), tanh_gaussian_log_prob(pre_tanh, mean, log_std)
 
     def deterministic_actions(self, actor_params: Params, obs: jax.Array) -> jax.Array:
         """tanh of the mean, `(num_agents, ..., agent_action)`."""

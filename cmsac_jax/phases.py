@@ -11,6 +11,7 @@ from typing import Literal
 import jax
 import jax.numpy as jnp
 
+from cmsac_jax.networks import Networks, Params, join_agents, split_agents
 
 
 def constraint_threshold(constraint_reward: jax.Array, gamma: jax.Array, horizon: int) -> jax.Array:
@@ -21,18 +22,23 @@ def constraint_threshold(constraint_reward: jax.Array, gamma: jax.Array, horizon
     return constraint_reward * (1.0 - gamma**horizon) / (1.0 - gamma)
 
 
-def estimate_returns(init_q: jax.Array) -> jax.Array:
-    """J_{i,k} (Eq. 6, rho = 1): the mean over initial states s0 of min-twin Q_{i,k}(s0, a0).
+def estimate_returns(
+    nets: Networks, critic_params: Params, actor_params: Params, init_obs: jax.Array, key: jax.Array
+) -> jax.Array:
+    """J_{i,k} (Eq. 6, rho = 1): the mean over initial states s0 of min-twin Q_{i,k}(s0, a0),
+    with a0 sampled from the current policies of all agents.
 
-    init_q: `(num_agents, num_phases, 2, m)` every critic at m initial states s0 (drawn from
-    `env.reset`) with a0 sampled from the current policies of all agents. The trainer draws
-    the m states once per training iteration and shares them across that iteration's
-    `updates_per_step` gradient updates (critics and actors still change between updates, so
-    J is re-evaluated each update, in the same pass of the critics as the critic loss).
+    init_obs: `(m, num_agents*agent_obs)` flat observations drawn from `env.reset`. The trainer
+    draws these m states once per training iteration and shares them across that iteration's
+    `updates_per_step` gradient updates (the critics and actors still change between updates,
+    so J is re-evaluated each update on the same states).
 
     Returns `(num_agents, num_phases)`.
     """
-    return jnp.mean(jnp.min(init_q, axis=2), axis=-1)
+    obs_agents = split_agents(init_obs, nets.num_agents)  # (num_agents, m, agent_obs)
+    actions, _ = nets.sample_actions(actor_params, obs_agents, key)  # (num_agents, m, agent_action)
+    q = nets.q_values(critic_params, init_obs, join_agents(actions))  # (num_agents, num_phases, 2, m)
+    return jnp.mean(jnp.min(q, axis=2), axis=-1)
 
 
 def select_phase(

@@ -30,7 +30,7 @@ from cmsac_jax import losses
 from cmsac_jax.acting import where_copies, rollout
 from cmsac_jax.config import Config
 from cmsac_jax.hyperparams import Hyperparams
-from cmsac_jax.networks import Networks, Params, join_agents, split_agents, tanh_sample
+from cmsac_jax.networks import Networks, Params, join_agents, split_agents
 from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
 from cmsac_jax.replay import ReplayBuffer, Transition, init_buffer, insert, sample
 
@@ -98,7 +98,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
     # default they learn the reward return; the objective's critic is always soft (Eq. 3).
     soft = 1.0 if algo.soft_constraint_critics else 0.0
     entropy_weights = jnp.asarray([soft] * (num_phases - 1) + [1.0], jnp.float32)  # (P,)
-    per_phase_map = lambda f: jax.vmap(jax.vmap(f))  # over the (A, P) axes of critic pytrees
+    per_phase = lambda f: jax.vmap(jax.vmap(f))  # over the (A, P) axes of critic pytrees
 
     def learner_rewards(phase_rewards: jax.Array, hp: Hyperparams) -> jax.Array:
         """(B, K) env phase rewards -> (B, P) rewards of the learner's critic sets."""
@@ -127,7 +127,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             critic_params=critic_params,
             target_critic_params=jax.tree.map(jnp.copy, critic_params),
             actor_opt_state=adam.init(actor_params),
-            critic_opt_state=per_phase_map(adam.init)(critic_params),
+            critic_opt_state=per_phase(adam.init)(critic_params),
             alpha_opt_state=adam.init(log_alpha),
             log_alpha=log_alpha,
         )
@@ -144,53 +144,26 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         )
 
     def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
-        """One gradient update: J_k, select_phase, critics, actors, alphas, polyak.
-
-        Each network runs once over every row the update needs: the actors over the batch's
-        observations, next observations and the m initial states (all with the pre-update
-        actors, as the losses ask), the online critics over the batch and the initial states
-        (the critic loss and J_k), the target critics over the next states. Backward passes
-        start from those outputs (`jax.vjp`), so one batched matmul per layer serves them all.
-        """
-        b, m = batch.obs.shape[0], init_obs.shape[0]
-        obs_agents = split_agents(jnp.concatenate([batch.obs, batch.next_obs, init_obs]), num_agents)
-        dist, actor_vjp = jax.vjp(lambda p: nets.actor_dist(p, obs_agents), learner.actor_params)
-        noise = jax.random.normal(key, dist[0].shape)  # (A, 2B + m, act)
-        actions, log_prob = tanh_sample(*dist, noise)
-        rows = lambda x, lo, hi: x[:, lo:hi]
-
-        next_q = nets.q_values(learner.target_critic_params, batch.next_obs, join_agents(rows(actions, b, 2 * b)))
-        target = losses.critic_target(next_q, rows(log_prob, b, 2 * b), learner.log_alpha, batch,
-                                      learner_rewards(batch.phase_rewards, hp), hp.gamma, entropy_weights)
-        critic_obs = jnp.concatenate([batch.obs, init_obs])
-        critic_act = jnp.concatenate([batch.action, join_agents(rows(actions, 2 * b, 2 * b + m))])
-
-        def critic_pass(params):
-            q = nets.q_values(params, critic_obs, critic_act)  # (A, P, 2, B + m)
-            per_phase, aux = losses.critic_loss(q[..., :b], target, batch)
-            return per_phase, (q[..., b:], aux)
-
-        per_phase, critic_vjp, (init_q, critic_aux) = jax.vjp(critic_pass, learner.critic_params, has_aux=True)
-        returns = estimate_returns(init_q)  # (A, P)
+        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
+        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+        returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
         phase = select_phase(returns, thresholds(hp), algo.violated_choice)  # (A,)
         selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
         phase_mask = selected if algo.critic_update == "selected" else jnp.ones_like(selected)
-        (critic_grads,) = critic_vjp(phase_mask)  # the gradient of sum(phase_mask * per_phase)
-        critic_steps, critic_opt = per_phase_map(adam.update)(critic_grads, learner.critic_opt_state)
+
+        (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
+            learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
+            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic, entropy_weights,
+        )
+        critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
         # Phases left out of this update keep their parameters AND their Adam state.
         critic_params = where_copies(phase_mask > 0, critic_params, learner.critic_params)
         critic_opt = where_copies(phase_mask > 0, critic_opt, learner.critic_opt_state)
 
-        def actor_objective(obs_dist):
-            acts, logp = tanh_sample(*obs_dist, rows(noise, 0, b))
-            return losses.actor_loss(acts, logp, nets, critic_params, learner.log_alpha, batch, phase)
-
-        obs_dist = jax.tree.map(lambda x: rows(x, 0, b), dist)
-        (_, actor_aux), dist_grads = jax.value_and_grad(actor_objective, has_aux=True)(obs_dist)
-        # rows past the batch (next and initial states) do not enter the actor loss
-        pad = lambda g: jnp.pad(g, ((0, 0), (0, b + m), (0, 0)))
-        (actor_grads,) = actor_vjp(jax.tree.map(pad, dist_grads))
+        (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
+            learner.actor_params, nets, critic_params, learner.log_alpha, batch, phase, k_actor
+        )
         actor_steps, actor_opt = adam.update(actor_grads, learner.actor_opt_state)
         actor_params = jax.tree.map(lambda p, u: p - hp.actor_lr * u, learner.actor_params, actor_steps)
 
@@ -200,11 +173,11 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         alpha_step, alpha_opt = adam.update(alpha_grad, learner.alpha_opt_state)
         log_alpha = learner.log_alpha - hp.alpha_lr * alpha_step
 
-        target_params = jax.tree.map(lambda t, p: t + hp.tau * (p - t), learner.target_critic_params, critic_params)
-        new = LearnerState(actor_params, critic_params, target_params, actor_opt, critic_opt, alpha_opt, log_alpha)
+        target = jax.tree.map(lambda t, p: t + hp.tau * (p - t), learner.target_critic_params, critic_params)
+        new = LearnerState(actor_params, critic_params, target, actor_opt, critic_opt, alpha_opt, log_alpha)
 
         metrics = {
-            "loss/critic": jnp.sum(per_phase * phase_mask) / jnp.maximum(jnp.sum(phase_mask), 1.0),
+            "loss/critic": critic_aux["loss/critic"],
             "loss/actor": actor_aux["loss/actor"],
             "loss/alpha": alpha_aux["loss/alpha"],
             "q/mean": critic_aux["q/mean"],

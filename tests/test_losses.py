@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from cmsac_jax import losses
-from cmsac_jax.networks import LOG_STD_MAX, LOG_STD_MIN, Networks, join_agents, split_agents
+from cmsac_jax.networks import LOG_STD_MAX, LOG_STD_MIN, Networks
 from cmsac_jax.replay import Transition
 
 A, P, O, ACT, B = 2, 2, 3, 1, 5
@@ -64,35 +64,25 @@ def reference_log_prob(key):
     return np_log_prob(pre, MEAN[:, None, :], log_std)  # (A, B)
 
 
-def samples(actor, obs, key):
-    """Every agent's reparameterized actions and log-probs at its own part of flat obs."""
-    return NETS.sample_actions(actor, split_agents(obs, A), key)
-
-
-def target_of(target_critic, actor, batch, gamma, key, rewards=None):
-    next_actions, next_log_prob = samples(actor, batch.next_obs, key)
-    next_q = NETS.q_values(target_critic, batch.next_obs, join_agents(next_actions))
-    rewards = batch.phase_rewards if rewards is None else rewards
-    return losses.critic_target(next_q, next_log_prob, LOG_ALPHA, batch, rewards, jnp.float32(gamma))
-
-
 def test_critic_loss_matches_hand_computation(batch):
     q_vals = np.array([[[1.0, 2.0], [0.5, -1.0]], [[3.0, 3.5], [0.0, 0.2]]])
     target_vals = np.array([[[2.0, 1.5], [0.3, 0.4]], [[-1.0, 0.0], [5.0, 4.0]]])
+    mask = jnp.array([[1.0, 0.0], [1.0, 1.0]])
     gamma, key = 0.9, jax.random.PRNGKey(3)
-    target = target_of(constant_critic(target_vals), constant_actor(MEAN, RAW), batch, gamma, key)
-    q = NETS.q_values(constant_critic(q_vals), batch.obs, batch.action)
-    per_phase, _ = losses.critic_loss(q, target, batch)
+    loss, _ = losses.critic_loss(
+        constant_critic(q_vals), NETS, constant_critic(target_vals), constant_actor(MEAN, RAW), LOG_ALPHA,
+        batch, batch.phase_rewards, mask, jnp.float32(gamma), key,
+    )
     logp = reference_log_prob(key)
     alpha = np.exp(np.asarray(LOG_ALPHA))
     r, term, valid = (np.asarray(x, np.float64) for x in (batch.phase_rewards, batch.terminated, batch.valid))
-    expected = np.zeros((A, P))
+    expected = 0.0
     for a in range(A):
         for p in range(P):
             y = r[:, p] + gamma * (1 - term) * (target_vals[a, p].min() - alpha[a] * logp[a])
             for j in range(2):
-                expected[a, p] += np.sum(valid * (q_vals[a, p, j] - y) ** 2) / valid.sum()
-    np.testing.assert_allclose(per_phase, expected, rtol=1e-5)
+                expected += mask[a, p] * np.sum(valid * (q_vals[a, p, j] - y) ** 2) / valid.sum()
+    np.testing.assert_allclose(loss, expected, rtol=1e-5)
 
 
 def test_truncation_bootstraps_and_termination_does_not(batch):
@@ -101,9 +91,9 @@ def test_truncation_bootstraps_and_termination_does_not(batch):
     # Same transitions, once marked terminated and once merely truncated (terminated = 0).
     terminated = batch.replace(terminated=jnp.ones((B,)))
     truncated = batch.replace(terminated=jnp.zeros((B,)))
-    args = (constant_critic(target_vals), constant_actor(MEAN, RAW))
-    y_term = target_of(*args, terminated, gamma, key)
-    y_trunc = target_of(*args, truncated, gamma, key)
+    args = (NETS, constant_critic(target_vals), constant_actor(MEAN, RAW), LOG_ALPHA)
+    y_term = losses.critic_target(*args, terminated, batch.phase_rewards, jnp.float32(gamma), key)
+    y_trunc = losses.critic_target(*args, truncated, batch.phase_rewards, jnp.float32(gamma), key)
     r = np.asarray(batch.phase_rewards).T[None]  # (1, P, B)
     np.testing.assert_allclose(y_term, np.broadcast_to(r, (A, P, B)), rtol=1e-6)
     logp = reference_log_prob(key)
@@ -112,13 +102,13 @@ def test_truncation_bootstraps_and_termination_does_not(batch):
     np.testing.assert_allclose(y_trunc, expected, rtol=1e-5)
 
 
-def test_each_phase_loss_trains_only_its_own_critics(batch):
-    """Eq. 8's mask works on the (A, P) loss vector: masked phases get no gradient."""
+def test_critic_mask_trains_only_selected_phase(batch):
     critic = NETS.init_critic(jax.random.PRNGKey(5))
-    target = target_of(critic, constant_actor(MEAN, RAW), batch, 0.9, jax.random.PRNGKey(0))
     mask = jnp.array([[0.0, 1.0], [1.0, 0.0]])
-    loss = lambda c: jnp.sum(mask * losses.critic_loss(NETS.q_values(c, batch.obs, batch.action), target, batch)[0])
-    grads = jax.grad(loss)(critic)
+    grads, _ = jax.grad(losses.critic_loss, has_aux=True)(
+        critic, NETS, critic, constant_actor(MEAN, RAW), LOG_ALPHA, batch, batch.phase_rewards, mask,
+        jnp.float32(0.9), jax.random.PRNGKey(0),
+    )
     norms = sum(jnp.sum(jnp.square(g), axis=tuple(range(2, g.ndim))) for g in jax.tree.leaves(grads))  # (A, P)
     assert np.all(np.asarray(norms)[np.asarray(mask) == 0] == 0)
     assert np.all(np.asarray(norms)[np.asarray(mask) == 1] > 0)
@@ -128,8 +118,7 @@ def test_actor_loss_uses_selected_phase_min_twin(batch):
     q_vals = np.array([[[1.0, 2.0], [7.0, 5.0]], [[3.0, 3.5], [0.0, 0.2]]])
     phase = jnp.array([1, 0])
     key = jax.random.PRNGKey(6)
-    acts, logp = samples(constant_actor(MEAN, RAW), batch.obs, key)
-    loss, _ = losses.actor_loss(acts, logp, NETS, constant_critic(q_vals), LOG_ALPHA, batch, phase)
+    loss, _ = losses.actor_loss(constant_actor(MEAN, RAW), NETS, constant_critic(q_vals), LOG_ALPHA, batch, phase, key)
     logp = reference_log_prob(key)
     alpha, valid = np.exp(np.asarray(LOG_ALPHA)), np.asarray(batch.valid)
     expected = sum(
@@ -156,9 +145,7 @@ def test_actor_is_trained_only_through_its_own_action(batch):
     phase = jnp.array([1, 1])
 
     def grad_norms(critic):
-        loss = lambda p: losses.actor_loss(*samples(p, batch.obs, jax.random.PRNGKey(0)), NETS, critic, no_entropy,
-                                           batch, phase)[0]
-        g = jax.grad(loss)(actor)
+        g, _ = jax.grad(losses.actor_loss, has_aux=True)(actor, NETS, critic, no_entropy, batch, phase, jax.random.PRNGKey(0))
         return np.asarray(sum(jnp.sum(jnp.square(x), axis=tuple(range(1, x.ndim))) for x in jax.tree.leaves(g)))
 
     # Agent i's critic reads only the OTHER agent's action: no actor gets a gradient.

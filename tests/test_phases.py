@@ -5,7 +5,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from cmsac_jax.networks import Networks, join_agents, split_agents
+from cmsac_jax.networks import Networks
 from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
 
 
@@ -67,19 +67,13 @@ def _constant_critic(nets: Networks, values: np.ndarray, key):
     return params
 
 
-def q_at_initial_states(nets, critic, actor, init_obs):
-    """Every critic at the initial states with actions sampled from the current actors."""
-    acts, _ = nets.sample_actions(actor, split_agents(init_obs, nets.num_agents), jax.random.PRNGKey(3))
-    return nets.q_values(critic, init_obs, join_agents(acts))  # (A, P, 2, m)
-
-
 def test_estimate_returns_on_known_critic():
     nets = Networks(num_agents=2, num_phases=3, agent_obs_size=3, agent_action_size=2, hidden_sizes=(8,))
     values = np.arange(12, dtype=np.float32).reshape(2, 3, 2) * np.array([1.0, -1.0])  # twin 1 negative
     critic = _constant_critic(nets, values, jax.random.PRNGKey(0))
     actor = nets.init_actor(jax.random.PRNGKey(1))
     init_obs = jax.random.normal(jax.random.PRNGKey(2), (7, 6))
-    returns = estimate_returns(q_at_initial_states(nets, critic, actor, init_obs))
+    returns = estimate_returns(nets, critic, actor, init_obs, jax.random.PRNGKey(3))
     assert returns.shape == (2, 3)
     np.testing.assert_allclose(returns, values.min(axis=-1), rtol=1e-6)
 
@@ -94,5 +88,5 @@ def test_estimate_returns_averages_over_initial_states():
     critic["params"]["Dense_0"]["kernel"], critic["params"]["Dense_1"]["kernel"] = k0, k1
     actor = nets.init_actor(jax.random.PRNGKey(1))
     init_obs = jnp.array([[1.0, 0.0], [3.0, 5.0], [-2.0, 1.0]])
-    returns = estimate_returns(q_at_initial_states(nets, critic, actor, init_obs))
+    returns = estimate_returns(nets, critic, actor, init_obs, jax.random.PRNGKey(3))
     np.testing.assert_allclose(returns, np.full((2, 2), (1.0 + 3.0 + 0.0) / 3), rtol=1e-6)
