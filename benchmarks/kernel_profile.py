@@ -1,7 +1,7 @@
 """Which device kernels one part of the training iteration launches, and how long each takes.
 
 Traces `--repeats` repeats of a part inside one compiled scan with `jax.profiler`, reads the
-trace back (`jax.profiler.ProfileData`) and groups the device events by HLO op name:
+trace back (`jax.profiler.ProfileData`) and groups the device events by kernel name:
 launches per repeat, total microseconds per repeat and share of the busy time. On a GPU these
 are the CUDA kernels (and copies) of the device plane; on a CPU, the XLA thunks.
 
@@ -40,8 +40,8 @@ def device_events(trace_dir: str):
             if "stream" not in line.name.lower() or "xla ops" in line.name.lower():
                 continue
             for e in line.events:
-                stats = dict(e.stats)
-                events.append((str(stats.get("hlo_op", e.name)), e.duration_ns / 1e3))
+                # the kernel's own name: inside a command buffer (CUDA graph) hlo_op names the graph
+                events.append((e.name[:80], e.duration_ns / 1e3))
     else:
         for plane in data.planes:
             for line in plane.lines:

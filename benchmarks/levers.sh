@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
-# against the default in the same call. Results land in $1. GROUPS (default "env updates")
+# against the default in the same call. Results land in $1. LEVERS (default "env updates")
 # picks which groups run.
 #   bash benchmarks/levers.sh runs/levers
-#   GROUPS=updates bash benchmarks/levers.sh runs/levers
+#   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
 out=$(realpath -m "${1:-runs/levers}")
 cd "$(dirname "$0")/.."
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 paper=configs/paper_ellipse_cmsac.yaml
-groups=${GROUPS:-env updates}
+groups=${LEVERS:-env updates}
 envb() {  # name, then --env-set assignments for the variant
   local name=$1; shift
   echo "== env: $name"
