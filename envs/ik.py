@@ -9,6 +9,11 @@ the arms are kinematic by construction. One ``ik_step`` is
 with e the stacked (position, orientation) error of every hand against its
 target and J the matching (6 * n_hands, nv) Jacobian from ``mjx.jac``. It has
 no loops with data-dependent length, so ``jax.grad`` goes through it.
+
+When every hand hangs off its own chain of joints (as the humanoid arms do: a
+fixed torso, 7 joints per arm), J is block-diagonal, so J J^T is too and the
+step splits exactly into one 6 x 6 solve per hand instead of one
+(6 * n_hands)-square solve.
 """
 
 from __future__ import annotations
@@ -52,6 +57,7 @@ class ArmKinematics:
         self.lower = jnp.asarray(mj_model.jnt_range[:, 0], jnp.float32)
         self.upper = jnp.asarray(mj_model.jnt_range[:, 1], jnp.float32)
         self._data = mjx.make_data(self.model)
+        self.hand_dofs = _separate_chains(mj_model, self.site_bodies)
 
     @property
     def nq(self) -> int:
@@ -66,10 +72,14 @@ class ArmKinematics:
         d = mjx.kinematics(self.model, self._data.replace(qpos=qpos))
         return d.site_xpos[self.site_ids], d.site_xmat[self.site_ids]
 
-    def ik_step(self, qpos: jax.Array, target_pos: jax.Array, target_rot: jax.Array) -> jax.Array:
+    def ik_step(
+        self, qpos: jax.Array, target_pos: jax.Array, target_rot: jax.Array, split_hands: bool = True
+    ) -> jax.Array:
         """One damped-least-squares step towards the targets.
 
         qpos: (nq,); target_pos: (n_hands, 3); target_rot: (n_hands, 3, 3).
+        split_hands: one solve per hand when the hands' joint chains are separate (the same
+        step as the full solve, cheaper); False always takes the full solve.
         """
         d = self._kinematics(qpos)
         pos = d.site_xpos[self.site_ids]  # (n_hands, 3)
@@ -77,14 +87,17 @@ class ArmKinematics:
         jacp, jacr = jax.vmap(lambda p, b: mjx.jac(self.model, d, p, b))(
             pos, self.site_bodies
         )  # each (n_hands, nv, 3)
-        jac = jnp.concatenate([jacp, jacr], axis=-1)  # (n_hands, nv, 6)
-        jac = jnp.transpose(jac, (0, 2, 1)).reshape(-1, qpos.shape[0])  # (6h, nv)
-        err = jnp.concatenate([target_pos - pos, rotation_error(rot, target_rot)], axis=-1).reshape(
-            -1
-        )  # (6h,)
-        jjt = jac @ jac.T + self.damping**2 * jnp.eye(jac.shape[0])
-        dq = jac.T @ jnp.linalg.solve(jjt, err)
+        jac = jnp.transpose(jnp.concatenate([jacp, jacr], axis=-1), (0, 2, 1))  # (n_hands, 6, nv)
+        err = jnp.concatenate([target_pos - pos, rotation_error(rot, target_rot)], axis=-1)  # (n_hands, 6)
+        if self.hand_dofs is None or not split_hands:
+            dq = _dls(jac.reshape(-1, qpos.shape[0]), err.reshape(-1), self.damping)
+        else:  # one small solve per hand, each over its own joints only
+            hands = jnp.arange(len(self.site_ids))[:, None]
+            own = jnp.swapaxes(jnp.swapaxes(jac, 1, 2)[hands, self.hand_dofs], 1, 2)  # (n_hands, 6, k)
+            dq_hands = jax.vmap(_dls, in_axes=(0, 0, None))(own, err, self.damping)  # (n_hands, k)
+            dq = jnp.zeros_like(qpos).at[self.hand_dofs].set(dq_hands)
         return jnp.clip(qpos + dq, self.lower, self.upper)
+
 
     def residual(
         self, qpos: jax.Array, target_pos: jax.Array, target_rot: jax.Array
@@ -92,6 +105,31 @@ class ArmKinematics:
         """Per-hand position error (m) and angle error (rad), each (n_hands,)."""
         pos, rot = self.hands(qpos)
         return (jnp.linalg.norm(target_pos - pos, axis=-1), rotation_angle(rot, target_rot))
+
+
+def _dls(jac: jax.Array, err: jax.Array, damping: float) -> jax.Array:
+    """J^T (J J^T + damping^2 I)^-1 e."""
+    jjt = jac @ jac.T + damping**2 * jnp.eye(jac.shape[0])
+    return jac.T @ jnp.linalg.solve(jjt, err)
+
+
+def _separate_chains(mj_model: mujoco.MjModel, bodies) -> np.ndarray | None:
+    """(n_hands, k) dof indices of the joints between the world and each hand's body, when
+    the chains share no joint, have equal length and every joint is a hinge or slide (so
+    dof and qpos indices agree); else None (the full solve)."""
+    if mj_model.nq != mj_model.nv:
+        return None
+    chains = []
+    for b in bodies:
+        dofs = []
+        while b > 0:
+            dofs += range(mj_model.body_dofadr[b], mj_model.body_dofadr[b] + mj_model.body_dofnum[b])
+            b = mj_model.body_parentid[b]
+        chains.append(sorted(dofs))
+    flat = [d for c in chains for d in c]
+    if len(set(flat)) != len(flat) or len({len(c) for c in chains}) != 1:
+        return None
+    return np.asarray(chains, np.int32)
 
 
 def solve_ik_numpy(

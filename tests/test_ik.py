@@ -76,6 +76,17 @@ def test_ik_step_matches_the_mujoco_c_reference(arms, start_qpos):
     np.testing.assert_allclose(q_jax, q_ref, atol=2e-4)
 
 
+def test_per_hand_solves_equal_the_full_solve(arms, start_qpos):
+    """Each hand moves only its own 7 joints, so the step splits into 6 x 6 solves exactly."""
+    p, a = arms
+    assert a.hand_dofs.shape == (4, 7) and len(set(a.hand_dofs.ravel())) == a.nq
+    tpos, trot = tray_targets(p, np.array([0.03, -0.02, 1.02]), rot_x(0.15))
+    split = a.ik_step(start_qpos, tpos, trot)
+    full = a.ik_step(start_qpos, tpos, trot, split_hands=False)
+    assert float(jnp.max(jnp.abs(split - start_qpos))) > 1e-3  # the step moves the arms
+    np.testing.assert_allclose(split, full, atol=1e-5)
+
+
 def test_ik_grad_is_finite_and_matches_finite_differences(arms, start_qpos):
     p, a = arms
     _, trot = tray_targets(p, np.zeros(3), rot_x(0.05))
