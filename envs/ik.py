@@ -98,7 +98,6 @@ class ArmKinematics:
             dq = jnp.zeros_like(qpos).at[self.hand_dofs].set(dq_hands)
         return jnp.clip(qpos + dq, self.lower, self.upper)
 
-
     def residual(
         self, qpos: jax.Array, target_pos: jax.Array, target_rot: jax.Array
     ) -> tuple[jax.Array, jax.Array]:

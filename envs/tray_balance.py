@@ -51,7 +51,7 @@ class TrayBalanceConfig:
     action_scale: float = 100.0  # N per unit action
     n_substeps: int = 5  # physics steps per control step (50 Hz)
     physics_dt: float = 0.004  # s
-    solver_iterations: int = 2  # see docs/environment.md: 2/4 matches a converged solve
+    solver_iterations: int = 2  # 2 / 4: within 0.05 mm of a converged solve (docs/environment.md)
     ls_iterations: int = 4
     tray_mass: float = 5.5  # kg: 13.5 N per anchor, 13.5% of range
     tray_half: float = 0.4  # m: the tray is 0.8 x 0.8
