@@ -43,6 +43,11 @@ def trainer_for(path: str, sets: list[str]):
     return cfg, env, make_trainer(cfg, env), Hyperparams.from_config(cfg.algo)
 
 
+def scan_repeats(body, repeats: int):
+    """jit of `repeats` applications of `body` (carry -> carry) inside one `lax.scan`."""
+    return jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=repeats)[0])
+
+
 def timed(fn, *args, repeats: int = 3):
     """(first call seconds incl. compile, best later call seconds, last output)."""
     t = time.perf_counter()

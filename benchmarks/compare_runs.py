@@ -79,8 +79,7 @@ def main():
     ap.add_argument("--last", type=int, default=5, help="evaluations averaged at the end")
     ap.add_argument("--after-steps", type=float, default=12e6, help="phase-1 share counted after this step")
     ap.add_argument("--plot", default=None)
-    ap.add_argument("--title", default="configs/paper_ellipse_cmsac.yaml on one NVIDIA H100 80GB HBM3, seed 0, "
-                                       "before and after the replay-insert change")
+    ap.add_argument("--title", default="learning curves, same config and seed")
     args = ap.parse_args()
     runs = {}
     for item in args.runs:

@@ -24,7 +24,7 @@ import tempfile
 import jax
 import jax.numpy as jnp
 
-from common import report, trainer_for
+from common import report, scan_repeats, trainer_for
 
 
 def device_events(trace_dir: str):
@@ -76,7 +76,7 @@ def main():
         body = lambda s: jax.vmap(env.step)(s, action)
         carry = state.env_state
 
-    run = jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=args.repeats)[0])
+    run = scan_repeats(body, args.repeats)
     jax.block_until_ready(run(carry))
     trace_dir = tempfile.mkdtemp(prefix="kernel_profile_")
     with jax.profiler.trace(trace_dir):

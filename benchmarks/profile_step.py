@@ -28,12 +28,12 @@ import time
 import jax
 import jax.numpy as jnp
 
-from common import report, trainer_for
+from common import report, scan_repeats, trainer_for
 
 
 def timed_scan(body, carry, iterations: int) -> float:
     """Seconds per repeat of `body` (carry -> carry) inside one compiled scan."""
-    run = jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=iterations)[0])
+    run = scan_repeats(body, iterations)
     jax.block_until_ready(run(carry))
     best = float("inf")
     for _ in range(2):

@@ -4,7 +4,8 @@ iterations: the lever "MJX solver iterations" measured, not assumed.
 From `--copies` states spread over the task (reset states driven `--warmup` control steps by
 random forces around hover), every setting and a reference (`--ref`, iterations and line-search
 iterations, run to convergence) take the same `--steps` control steps under the same random
-forces. Reported per setting, over copies that stayed alive in the reference:
+forces. Reported per setting, over the copies whose ball stayed finite and on the tray (inside
+the edge margin) all along in the reference:
 
   ball_drift_mm     ball position in the tray frame after --steps control steps, mean error (mm)
   ball_drift_max_mm the same, largest over copies (mm)
@@ -39,15 +40,11 @@ def main():
     import envs
     from brax import math as bmath
 
-    def parse(s):
-        it, ls = s.split("/")
-        return int(it), int(ls)
+    def make(setting: str):
+        it, ls = setting.split("/")
+        return envs.make("tray_balance", trajectory="ellipse", solver_iterations=int(it), ls_iterations=int(ls))
 
-    def make(setting):
-        it, ls = setting
-        return envs.make("tray_balance", trajectory="ellipse", solver_iterations=it, ls_iterations=ls)
-
-    ref_env = make(parse(args.ref))
+    ref_env = make(args.ref)
     cfg, n = ref_env.config, args.copies
     up = (cfg.tray_mass + cfg.ball_mass) * 9.81 / 4 / cfg.action_scale
     hover = jnp.tile(jnp.array([0.0, 0.0, up]), (4, 1))  # (4, 3) action units
@@ -56,12 +53,12 @@ def main():
         noise = jax.random.uniform(key, (steps, n, 4, 3), minval=-1.0, maxval=1.0)
         return cfg.action_scale * (hover + args.noise * noise)
 
-    def ball_in_tray(data):
-        qpos, qvel = data.qpos, data.qvel
-        rot = jax.vmap(bmath.quat_to_3x3)(qpos[:, 3:7])
-        pos = jnp.einsum("nji,nj->ni", rot, qpos[:, 7:10] - qpos[:, 0:3])
-        vel = jnp.einsum("nji,nj->ni", rot, qvel[:, 6:9] - qvel[:, 0:3])
-        return pos, vel
+    def ball_in_tray(qpos):
+        """(..., 3) the ball's centre in the tray frame, from (..., nq) qpos."""
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        return rot.T @ (qpos[7:10] - qpos[0:3])
+
+    ball_in_tray = jax.vmap(jax.vmap(ball_in_tray))  # over (steps, copies)
 
     def rollout(env):
         def run(data, f):
@@ -76,23 +73,21 @@ def main():
     warm = rollout(ref_env)(start, forces(k_warm, args.warmup))
     data = jax.tree.map(lambda x: x[-1], warm)  # diverse states
     f = forces(k_test, args.steps)
-    ref = rollout(ref_env)(data, f)
-    alive = jax.vmap(lambda q: jnp.all(jnp.isfinite(q)))(ref.qpos[-1])
-    # the reference copies that kept the ball on the tray all along (no termination)
-    ref_pos, _ = jax.vmap(ball_in_tray)(ref)
-    on_tray = jnp.all(jnp.max(jnp.abs(ref_pos[..., :2]), axis=-1) < cfg.tray_half - cfg.edge_margin, axis=0)
-    keep = alive & on_tray
-    print(f"{int(jnp.sum(keep))} of {n} copies kept the ball on the tray in the reference", flush=True)
 
-    rows = []
+    rows, ref, keep = [], None, None
     for s in [args.ref] + args.settings.split(","):
-        env = make(parse(s))
-        run = rollout(env)
+        run = rollout(make(s))
         out = jax.block_until_ready(run(data, f))
         t = time.perf_counter()
         out = jax.block_until_ready(run(data, f))
         elapsed = time.perf_counter() - t
-        pos, _ = jax.vmap(ball_in_tray)(out)
+        pos = ball_in_tray(out.qpos)  # (steps, copies, 3)
+        if ref is None:  # the first setting is the reference
+            ref, ref_pos = out, pos
+            alive = jnp.all(jnp.isfinite(out.qpos[-1]), axis=-1)
+            on_tray = jnp.all(jnp.max(jnp.abs(pos[..., :2]), axis=-1) < cfg.tray_half - cfg.edge_margin, axis=0)
+            keep = alive & on_tray
+            print(f"{int(jnp.sum(keep))} of {n} copies kept the ball on the tray in the reference", flush=True)
         drift = jnp.linalg.norm(pos[-1] - ref_pos[-1], axis=-1)
         tray = jnp.linalg.norm(out.qpos[-1, :, 0:3] - ref.qpos[-1, :, 0:3], axis=-1)
         w = keep.astype(jnp.float32)

@@ -87,13 +87,13 @@ class ArmKinematics:
         jacp, jacr = jax.vmap(lambda p, b: mjx.jac(self.model, d, p, b))(
             pos, self.site_bodies
         )  # each (n_hands, nv, 3)
-        jac = jnp.transpose(jnp.concatenate([jacp, jacr], axis=-1), (0, 2, 1))  # (n_hands, 6, nv)
+        jac = jnp.concatenate([jacp, jacr], axis=-1)  # (n_hands, nv, 6)
         err = jnp.concatenate([target_pos - pos, rotation_error(rot, target_rot)], axis=-1)  # (n_hands, 6)
         if self.hand_dofs is None or not split_hands:
-            dq = _dls(jac.reshape(-1, qpos.shape[0]), err.reshape(-1), self.damping)
+            dq = _dls(jnp.swapaxes(jac, 1, 2).reshape(-1, qpos.shape[0]), err.reshape(-1), self.damping)
         else:  # one small solve per hand, each over its own joints only
-            hands = jnp.arange(len(self.site_ids))[:, None]
-            own = jnp.swapaxes(jnp.swapaxes(jac, 1, 2)[hands, self.hand_dofs], 1, 2)  # (n_hands, 6, k)
+            hands = np.arange(len(self.site_ids))[:, None]
+            own = jnp.swapaxes(jac[hands, self.hand_dofs], 1, 2)  # (n_hands, 6, k)
             dq_hands = jax.vmap(_dls, in_axes=(0, 0, None))(own, err, self.damping)  # (n_hands, k)
             dq = jnp.zeros_like(qpos).at[self.hand_dofs].set(dq_hands)
         return jnp.clip(qpos + dq, self.lower, self.upper)
