@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run.
+# picks which groups run ("xla_more" adds the XLA command-buffer row of session 3).
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
@@ -19,11 +19,15 @@ envb() {  # name, then --env-set assignments for the variant
   timeout 90 python3 benchmarks/env_throughput.py --batch-sizes 16384 --steps 100 "${sets[@]}" \
     --out "$out/env_$name.json" 2>&1 | grep -E "^ *[0-9]|rror"
 }
-upd() {  # name, then env assignments for the variant
+upd() {  # name, then the variant's assignments: config keys (with a dot) or environment variables
   local name=$1; shift
   echo "== updates: $name"
-  env "$@" timeout 60 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 --updates 1000 \
-    --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror"
+  local sets=() envs=()
+  for s in "$@"; do
+    if [[ ${s%%=*} == *.* ]]; then sets+=(--set "$s"); else envs+=("$s"); fi
+  done
+  env "${envs[@]}" timeout 90 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
+    --updates 1000 "${sets[@]}" --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror"
 }
 if [[ " $groups " == *" env "* ]]; then
   envb default
@@ -32,5 +36,14 @@ if [[ " $groups " == *" env "* ]]; then
 fi
 if [[ " $groups " == *" updates "* ]]; then
   upd default
+  upd bf16 algo.matmul_precision=bfloat16
+  upd unroll4 train.update_unroll=4
+  upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
+  upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true
+  upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
+  upd bf16_unroll4 algo.matmul_precision=bfloat16 train.update_unroll=4
+  upd default_again
+fi
+if [[ " $groups " == *" xla_more "* ]]; then
   upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
 fi

@@ -53,6 +53,10 @@ class AlgoConfig:
     # MSAC reward: sum_k msac_weights[k] * r_k + msac_bias (paper: 0.85 r_lift + 0.16 r_target - 0.1).
     msac_weights: tuple[float, ...] = (0.85, 0.16)
     msac_bias: float = -0.1
+    # Matrix products of the networks (acting and updates; never the physics or the IK):
+    # "default" is XLA's float32 (TF32 tensor cores on NVIDIA GPUs since Ampere); "bfloat16"
+    # rounds both operands to bfloat16 and accumulates in float32 (jax's BF16_BF16_F32 preset).
+    matmul_precision: Literal["default", "bfloat16"] = "default"
 
 
 @dataclass(frozen=True)
@@ -75,6 +79,9 @@ class TrainConfig:
     eval_episodes: int = 100
     checkpoint_every: int = 50_000
     keep_checkpoints: int = 3
+    # How many of an iteration's updates_per_step gradient updates one loop body holds
+    # (lax.scan's unroll; it must divide updates_per_step). Same results, another program.
+    update_unroll: int = 1
     # Devices to train on (the first so many of jax.devices()); null: every visible device.
     # Results match one device's within float tolerance (see cmsac_jax/parallel.py).
     devices: int | None = None
@@ -309,6 +316,8 @@ def validate(cfg: Config) -> None:
     if t.devices is not None and t.run_devices is not None:
         need(t.devices % t.run_devices == 0, "train.run_devices",
              f"must divide train.devices={t.devices}, got {t.run_devices}")
+    need(t.update_unroll > 0 and t.updates_per_step % t.update_unroll == 0, "train.update_unroll",
+         f"must be > 0 and divide train.updates_per_step={t.updates_per_step}, got {t.update_unroll}")
     need(t.learning_starts >= 0, "train.learning_starts", f"must be >= 0, got {t.learning_starts}")
     need(t.buffer_capacity >= t.num_envs, "train.buffer_capacity",
          f"must hold at least one step of every copy (train.num_envs={t.num_envs}), got {t.buffer_capacity}")

@@ -51,6 +51,7 @@ _WHY_NOT = {
     "algo.num_init_states": "it sets the constraint-estimate batch's shape",
     "algo.critic_update": "it changes the program's structure; sweep each value in its own config",
     "algo.violated_choice": "it changes the program's structure; sweep each value in its own config",
+    "algo.matmul_precision": "it changes the program's structure; sweep each value in its own config",
 }
 
 

@@ -17,6 +17,7 @@ in the chunk of sum_t r_k / T; NaN if none), train/episodes, env_steps, updates 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
@@ -81,6 +82,23 @@ def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
     return jnp.where(n > 0, jnp.sum(values * weights) / jnp.maximum(n, 1e-9), jnp.nan)
 
 
+# algo.matmul_precision -> the jax matmul precision the networks are traced under.
+_PRECISIONS = {"default": None, "bfloat16": "BF16_BF16_F32"}
+
+
+def _under_precision(fn: Callable, precision: Optional[str]) -> Callable:
+    """`fn` traced with jax's default matmul precision set to `precision` (None: unchanged)."""
+    if precision is None:
+        return fn
+
+    @functools.wraps(fn)
+    def wrapped(*args, **kwargs):
+        with jax.default_matmul_precision(precision):
+            return fn(*args, **kwargs)
+
+    return wrapped
+
+
 def make_trainer(cfg: Config, env: Env) -> Trainer:
     algo, train = cfg.algo, cfg.train
     num_agents, num_env_phases = env.num_agents, env.num_phases
@@ -116,6 +134,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         if key is None:
             return join_agents(nets.deterministic_actions(actor_params, obs_agents))
         return join_agents(nets.sample_actions(actor_params, obs_agents, key)[0])
+
+    # The networks' matmuls only: env.step and env.reset (physics, IK) keep full precision.
+    precision = _PRECISIONS[algo.matmul_precision]
+    policy = _under_precision(policy, precision)
 
     def init(key: jax.Array, hp: Hyperparams) -> TrainState:
         k_actor, k_critic, k_env, k_rng = jax.random.split(key, 4)
@@ -191,6 +213,8 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             metrics[f"phase_fraction/phase{k}"] = fraction[k]
         return new, metrics
 
+    update = _under_precision(update, precision)
+
     def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
         """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
         k_init, k_updates = jax.random.split(key)
@@ -200,7 +224,8 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             k_sample, k_update = jax.random.split(k)
             return update(learner, sample(replay, k_sample, algo.batch_size), init_obs, k_update, hp)
 
-        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step))
+        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step),
+                                        unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
     def iteration(state: TrainState, _):

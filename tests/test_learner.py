@@ -140,3 +140,43 @@ def test_selected_critic_update_leaves_other_phases_untouched(hp):
     for before, after in zip(jax.tree.leaves(initial_critics), jax.tree.leaves(state.learner.critic_params)):
         np.testing.assert_array_equal(before[:, 1], after[:, 1])
         assert not np.array_equal(before[:, 0], after[:, 0])
+
+
+def _dots(text: str) -> list[str]:
+    return [line for line in text.splitlines() if "dot_general" in line]
+
+
+class _ToyWithMatmul(ToyLiftTilt):
+    """The toy env with one matrix product in its step, standing in for physics matmuls."""
+
+    def step(self, state, action):
+        state = super().step(state, action)
+        marker = jnp.ones((5, 7)) @ jnp.ones((7, 3))  # shapes no network has
+        return state.replace(reward=state.reward + 0.0 * jnp.sum(marker))
+
+
+def test_bfloat16_matmuls_reach_the_networks_but_not_the_env(hp):
+    env = _ToyWithMatmul(episode_length=16, terminate_below=-0.5)
+    cfg = Config(algo=dataclasses.replace(CFG.algo, matmul_precision="bfloat16"), train=CFG.train)
+    trainer = make_trainer(cfg, env)
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    dots = _dots(jax.jit(trainer.chunk).lower(state).as_text())
+    env_dots = [d for d in dots if "tensor<5x7xf32>" in d]
+    net_dots = [d for d in dots if "tensor<5x7xf32>" not in d]
+    assert env_dots and net_dots
+    assert not any("bf16" in d for d in env_dots), env_dots
+    assert all("lhs_precision_type = bf16" in d and "accumulation_type = f32" in d for d in net_dots), net_dots[:3]
+    default = make_trainer(dataclasses.replace(cfg, algo=CFG.algo), env)
+    assert not any("bf16" in d for d in _dots(jax.jit(default.chunk).lower(state).as_text()))
+
+
+def test_unrolled_update_scan_gives_the_same_learner(trainer, hp, one_chunk):
+    state, _ = one_chunk  # a replay with rows in it, so the updates move the learner
+    key = jax.random.PRNGKey(6)
+    unrolled = make_trainer(dataclasses.replace(CFG, train=dataclasses.replace(CFG.train, update_unroll=2)), ENV)
+    a, _ = jax.jit(trainer.learn)(state.learner, state.replay, key, hp)
+    b, _ = jax.jit(unrolled.learn)(state.learner, state.replay, key, hp)
+    assert not np.allclose(a.critic_params["params"]["Dense_0"]["kernel"],
+                           state.learner.critic_params["params"]["Dense_0"]["kernel"])
+    for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
+        np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
