@@ -7,6 +7,8 @@ transitions contribute neither values nor gradients.
 
 from __future__ import annotations
 
+from typing import Callable
+
 import jax
 import jax.numpy as jnp
 
@@ -17,6 +19,26 @@ from cmsac_jax.replay import Transition
 def _row_weights(batch: Transition) -> jax.Array:
     """(B,) weights summing to 1 over valid rows (all zero if none is valid)."""
     return batch.valid / jnp.maximum(jnp.sum(batch.valid), 1.0)
+
+
+def _soft_target(
+    nets: Networks,
+    target_critic_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    next_actions: jax.Array,
+    next_log_prob: jax.Array,
+    rewards: jax.Array,
+    gamma: jax.Array,
+    entropy_weights: jax.Array | None,
+) -> jax.Array:
+    """Eq. 3 from the next actions `(A, B, act)` and their log-probs `(A, B)`; `(A, P, B)`."""
+    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
+    alpha = jnp.exp(log_alpha)  # (A,)
+    w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
+    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
+    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
+    return jax.lax.stop_gradient(target)
 
 
 def critic_target(
@@ -40,12 +62,18 @@ def critic_target(
     """
     next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
     next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
-    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
-    alpha = jnp.exp(log_alpha)  # (A,)
-    w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
-    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
-    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
-    return jax.lax.stop_gradient(target)
+    return _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
+                        entropy_weights)
+
+
+def _regression(q: jax.Array, target: jax.Array, batch: Transition, phase_mask: jax.Array) -> tuple[jax.Array, dict]:
+    """Eq. 2 of q `(A, P, 2, B)` against target `(A, P, B)`, phases weighted by phase_mask `(A, P)`."""
+    sq_err = jnp.square(q - target[:, :, None, :])
+    per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)
+    per_phase = jnp.sum(per_critic, axis=-1) * phase_mask  # (A, P)
+    num_trained = jnp.maximum(jnp.sum(phase_mask), 1.0)
+    aux = {"loss/critic": jnp.sum(per_phase) / num_trained, "q/mean": jnp.mean(q)}
+    return jnp.sum(per_phase), aux
 
 
 def critic_loss(
@@ -73,12 +101,51 @@ def critic_loss(
     target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key,
                            entropy_weights)
     q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
-    sq_err = jnp.square(q - target[:, :, None, :])
-    per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)
-    per_phase = jnp.sum(per_critic, axis=-1) * phase_mask  # (A, P)
-    num_trained = jnp.maximum(jnp.sum(phase_mask), 1.0)
-    aux = {"loss/critic": jnp.sum(per_phase) / num_trained, "q/mean": jnp.mean(q)}
-    return jnp.sum(per_phase), aux
+    return _regression(q, target, batch, phase_mask)
+
+
+def critic_loss_and_phase(
+    critic_params: Params,
+    nets: Networks,
+    target_critic_params: Params,
+    actor_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    rewards: jax.Array,
+    init_obs: jax.Array,
+    choose: Callable[[jax.Array], tuple[jax.Array, jax.Array]],
+    gamma: jax.Array,
+    key: jax.Array,
+    returns_key: jax.Array,
+    entropy_weights: jax.Array | None = None,
+) -> tuple[jax.Array, dict]:
+    """`estimate_returns` (Eq. 6), the phase choice (Eq. 7) and `critic_loss` in one set of passes.
+
+    J is the online critics' min-twin value at m reset states, with the current actors, which
+    is what the critic loss also evaluates: the m rows ride along with the batch through the
+    actors' pass (next observations; noise from `key`, reset states; noise from `returns_key`)
+    and the online critics' pass, so they add rows to those matrix products instead of passes
+    of their own. They carry no gradient. The result equals `estimate_returns` with
+    `returns_key`, then `choose`, then `critic_loss` with `key`, up to float rounding.
+
+    init_obs: `(m, A*agent_obs)`. choose: returns `(A, P)` -> (phase `(A,)`, phase_mask `(A, P)`).
+    Returns the loss and aux metrics, with "returns" `(A, P)`, "phase" and "phase_mask".
+    """
+    num_agents, batch_size = nets.num_agents, batch.obs.shape[0]
+    next_agents = split_agents(batch.next_obs, num_agents)  # (A, B, agent_obs)
+    init_agents = split_agents(init_obs, num_agents)  # (A, m, agent_obs)
+    noise = jnp.concatenate([jax.random.normal(key, nets.action_shape(next_agents)),
+                             jax.random.normal(returns_key, nets.action_shape(init_agents))], axis=1)
+    actions, log_prob = nets.actions_from_noise(actor_params, jnp.concatenate([next_agents, init_agents], axis=1),
+                                                noise)  # (A, B+m, act), (A, B+m)
+    target = _soft_target(nets, target_critic_params, log_alpha, batch, actions[:, :batch_size],
+                          log_prob[:, :batch_size], rewards, gamma, entropy_weights)
+    q = nets.q_values(critic_params, jnp.concatenate([batch.obs, init_obs]),
+                      jnp.concatenate([batch.action, join_agents(actions[:, batch_size:])]))  # (A, P, 2, B+m)
+    returns = jax.lax.stop_gradient(jnp.mean(jnp.min(q[..., batch_size:], axis=2), axis=-1))  # (A, P)
+    phase, phase_mask = choose(returns)
+    loss, aux = _regression(q[..., :batch_size], target, batch, phase_mask)
+    return loss, {**aux, "returns": returns, "phase": phase, "phase_mask": phase_mask}
 
 
 def actor_loss(

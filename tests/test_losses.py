@@ -168,3 +168,33 @@ def test_alpha_loss_matches_hand_computation(batch):
     # Entropy below target (log_prob + target_entropy > 0) raises alpha: negative gradient.
     gap = np.sum(valid * (np.asarray(log_prob) + target_entropy), axis=1) / valid.sum()
     np.testing.assert_array_equal(np.sign(grad), -np.sign(gap))
+
+
+def test_merged_critic_pass_equals_returns_then_choice_then_loss(batch):
+    """critic_loss_and_phase = estimate_returns (Eq. 6) -> choose (Eq. 7) -> critic_loss, with the
+    J rows carrying no gradient."""
+    from cmsac_jax.phases import estimate_returns, select_phase
+
+    critic = NETS.init_critic(jax.random.PRNGKey(5))
+    target = NETS.init_critic(jax.random.PRNGKey(8))
+    actor = NETS.init_actor(jax.random.PRNGKey(9))
+    init_obs = jax.random.normal(jax.random.PRNGKey(10), (3, A * O))
+    key, returns_key, gamma = jax.random.PRNGKey(11), jax.random.PRNGKey(12), jnp.float32(0.9)
+
+    def choose(returns):
+        phase = select_phase(returns, jnp.array([0.0]))
+        return phase, jax.nn.one_hot(phase, P)
+
+    merged = jax.value_and_grad(losses.critic_loss_and_phase, has_aux=True)
+    (loss, aux), grads = merged(critic, NETS, target, actor, LOG_ALPHA, batch, batch.phase_rewards, init_obs, choose,
+                                gamma, key, returns_key)
+    returns = estimate_returns(NETS, critic, actor, init_obs, returns_key)
+    phase, mask = choose(returns)
+    (ref_loss, ref_aux), ref_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
+        critic, NETS, target, actor, LOG_ALPHA, batch, batch.phase_rewards, mask, gamma, key)
+    np.testing.assert_allclose(aux["returns"], returns, rtol=1e-5, atol=1e-6)
+    np.testing.assert_array_equal(aux["phase"], phase)
+    np.testing.assert_allclose(loss, ref_loss, rtol=1e-5)
+    np.testing.assert_allclose(aux["loss/critic"], ref_aux["loss/critic"], rtol=1e-5)
+    for g, ref in zip(jax.tree.leaves(grads), jax.tree.leaves(ref_grads)):
+        np.testing.assert_allclose(g, ref, rtol=1e-4, atol=1e-6)
