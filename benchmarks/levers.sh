@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run ("xla_more" adds the XLA command-buffer row of session 3).
+# picks which groups run ("xla_more": the exhaustive Triton tiling search, which needs more than
+# the default 90 s a row, so set UPD_TIMEOUT, and session 3's XLA command-buffer row).
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
@@ -26,7 +27,7 @@ upd() {  # name, then the variant's assignments: config keys (with a dot) or env
   for s in "$@"; do
     if [[ ${s%%=*} == *.* ]]; then sets+=(--set "$s"); else envs+=("$s"); fi
   done
-  env "${envs[@]}" timeout 90 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
+  env "${envs[@]}" timeout "${UPD_TIMEOUT:-90}" python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
     --updates 1000 "${sets[@]}" --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror"
 }
 if [[ " $groups " == *" env "* ]]; then
@@ -37,13 +38,14 @@ fi
 if [[ " $groups " == *" updates "* ]]; then
   upd default
   upd bf16 algo.matmul_precision=bfloat16
+  upd returns_in_critic_pass algo.returns_pass=critic
+  upd bf16_returns_in_critic_pass algo.matmul_precision=bfloat16 algo.returns_pass=critic
   upd unroll4 train.update_unroll=4
   upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
   upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true
-  upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
-  upd bf16_unroll4 algo.matmul_precision=bfloat16 train.update_unroll=4
   upd default_again
 fi
 if [[ " $groups " == *" xla_more "* ]]; then
+  upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
   upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
 fi

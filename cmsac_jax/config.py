@@ -57,6 +57,10 @@ class AlgoConfig:
     # "default" is XLA's float32 (TF32 tensor cores on NVIDIA GPUs since Ampere); "bfloat16"
     # rounds both operands to bfloat16 and accumulates in float32 (jax's BF16_BF16_F32 preset).
     matmul_precision: Literal["default", "bfloat16"] = "default"
+    # Where the J_k estimate (Eq. 6) is computed: "own" passes of the actors and online critics
+    # over the m reset states, or extra rows of the "critic" loss's passes (same values up to
+    # float rounding; see losses.critic_loss_and_phase). A speed lever, not yet measured on a GPU.
+    returns_pass: Literal["own", "critic"] = "own"
 
 
 @dataclass(frozen=True)

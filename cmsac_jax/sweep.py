@@ -52,6 +52,7 @@ _WHY_NOT = {
     "algo.critic_update": "it changes the program's structure; sweep each value in its own config",
     "algo.violated_choice": "it changes the program's structure; sweep each value in its own config",
     "algo.matmul_precision": "it changes the program's structure; sweep each value in its own config",
+    "algo.returns_pass": "it changes the program's structure; sweep each value in its own config",
 }
 
 

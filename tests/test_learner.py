@@ -170,13 +170,19 @@ def test_bfloat16_matmuls_reach_the_networks_but_not_the_env(hp):
     assert not any("bf16" in d for d in _dots(jax.jit(default.chunk).lower(state).as_text()))
 
 
-def test_unrolled_update_scan_gives_the_same_learner(trainer, hp, one_chunk):
+@pytest.mark.parametrize("section, change", [("train", {"update_unroll": 2}), ("algo", {"returns_pass": "critic"})])
+def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, section, change):
+    """Unrolling the update scan, or computing J_k inside the critic loss's passes, changes the
+    program but not the result."""
     state, _ = one_chunk  # a replay with rows in it, so the updates move the learner
     key = jax.random.PRNGKey(6)
-    unrolled = make_trainer(dataclasses.replace(CFG, train=dataclasses.replace(CFG.train, update_unroll=2)), ENV)
-    a, _ = jax.jit(trainer.learn)(state.learner, state.replay, key, hp)
-    b, _ = jax.jit(unrolled.learn)(state.learner, state.replay, key, hp)
+    variant = make_trainer(dataclasses.replace(CFG, **{section: dataclasses.replace(getattr(CFG, section), **change)}),
+                           ENV)
+    a, metrics_a = jax.jit(trainer.learn)(state.learner, state.replay, key, hp)
+    b, metrics_b = jax.jit(variant.learn)(state.learner, state.replay, key, hp)
     assert not np.allclose(a.critic_params["params"]["Dense_0"]["kernel"],
                            state.learner.critic_params["params"]["Dense_0"]["kernel"])
     for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
         np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
+    for k in ("J/phase0", "J/phase1", "phase_fraction/phase0", "loss/critic"):
+        np.testing.assert_allclose(metrics_a[k], metrics_b[k], rtol=1e-5, atol=1e-6)
