@@ -13,6 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
+from cmsac_jax.phases import returns_from_q
 from cmsac_jax.replay import Transition
 
 
@@ -142,7 +143,7 @@ def critic_loss_and_phase(
                           log_prob[:, :batch_size], rewards, gamma, entropy_weights)
     q = nets.q_values(critic_params, jnp.concatenate([batch.obs, init_obs]),
                       jnp.concatenate([batch.action, join_agents(actions[:, batch_size:])]))  # (A, P, 2, B+m)
-    returns = jax.lax.stop_gradient(jnp.mean(jnp.min(q[..., batch_size:], axis=2), axis=-1))  # (A, P)
+    returns = jax.lax.stop_gradient(returns_from_q(q[..., batch_size:]))  # (A, P)
     phase, phase_mask = choose(returns)
     loss, aux = _regression(q[..., :batch_size], target, batch, phase_mask)
     return loss, {**aux, "returns": returns, "phase": phase, "phase_mask": phase_mask}

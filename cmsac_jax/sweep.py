@@ -42,6 +42,7 @@ SWEEPABLE = (
 # Keys whose values need programs of their own: grid points are grouped by them.
 STRUCTURAL = ("algo.name",)
 
+_STRUCTURE = "it changes the program's structure; sweep each value in its own config"
 _WHY_NOT = {
     "train.updates_per_step": "it is the length of the update scan (a shape); run one sweep per value",
     "train.num_envs": "it sets the batch of env copies (a shape)",
@@ -49,10 +50,11 @@ _WHY_NOT = {
     "algo.batch_size": "it sets the update batch's shape",
     "algo.hidden_sizes": "it sets the networks' shapes",
     "algo.num_init_states": "it sets the constraint-estimate batch's shape",
-    "algo.critic_update": "it changes the program's structure; sweep each value in its own config",
-    "algo.violated_choice": "it changes the program's structure; sweep each value in its own config",
-    "algo.matmul_precision": "it changes the program's structure; sweep each value in its own config",
-    "algo.returns_pass": "it changes the program's structure; sweep each value in its own config",
+    "algo.critic_update": _STRUCTURE,
+    "algo.violated_choice": _STRUCTURE,
+    "algo.matmul_precision": _STRUCTURE,
+    "algo.returns_pass": _STRUCTURE,
+    "train.update_unroll": _STRUCTURE,
 }
 
 

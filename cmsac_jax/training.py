@@ -121,7 +121,8 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
     def learner_rewards(phase_rewards: jax.Array, hp: Hyperparams) -> jax.Array:
         """(B, K) env phase rewards -> (B, P) rewards of the learner's critic sets."""
         if msac:
-            return (phase_rewards @ hp.msac_weights + hp.msac_bias)[:, None]
+            # elementwise, not a matmul: the weights stay exact under any matmul precision
+            return (jnp.sum(phase_rewards * hp.msac_weights, axis=-1) + hp.msac_bias)[:, None]
         return phase_rewards
 
     def thresholds(hp: Hyperparams) -> jax.Array:

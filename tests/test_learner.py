@@ -147,12 +147,16 @@ def _dots(text: str) -> list[str]:
 
 
 class _ToyWithMatmul(ToyLiftTilt):
-    """The toy env with one matrix product in its step, standing in for physics matmuls."""
+    """The toy env with one matrix product in reset and one in step, standing in for physics
+    matmuls; their shapes (5 x 7 and 5 x 11 operands) are ones no network has."""
+
+    def reset(self, rng):
+        state = super().reset(rng)
+        return state.replace(reward=state.reward + 0.0 * jnp.sum(jnp.ones((5, 11)) @ jnp.ones((11, 3))))
 
     def step(self, state, action):
         state = super().step(state, action)
-        marker = jnp.ones((5, 7)) @ jnp.ones((7, 3))  # shapes no network has
-        return state.replace(reward=state.reward + 0.0 * jnp.sum(marker))
+        return state.replace(reward=state.reward + 0.0 * jnp.sum(jnp.ones((5, 7)) @ jnp.ones((7, 3))))
 
 
 def test_bfloat16_matmuls_reach_the_networks_but_not_the_env(hp):
@@ -161,28 +165,44 @@ def test_bfloat16_matmuls_reach_the_networks_but_not_the_env(hp):
     trainer = make_trainer(cfg, env)
     state = trainer.init(jax.random.PRNGKey(0), hp)
     dots = _dots(jax.jit(trainer.chunk).lower(state).as_text())
-    env_dots = [d for d in dots if "tensor<5x7xf32>" in d]
-    net_dots = [d for d in dots if "tensor<5x7xf32>" not in d]
-    assert env_dots and net_dots
+    is_env = lambda d: "tensor<5x7xf32>" in d or "tensor<5x11xf32>" in d
+    env_dots = [d for d in dots if is_env(d)]
+    net_dots = [d for d in dots if not is_env(d)]
+    assert any("5x7x" in d for d in env_dots) and any("5x11x" in d for d in env_dots) and net_dots
     assert not any("bf16" in d for d in env_dots), env_dots
     assert all("lhs_precision_type = bf16" in d and "accumulation_type = f32" in d for d in net_dots), net_dots[:3]
     default = make_trainer(dataclasses.replace(cfg, algo=CFG.algo), env)
     assert not any("bf16" in d for d in _dots(jax.jit(default.chunk).lower(state).as_text()))
 
 
-@pytest.mark.parametrize("section, change", [("train", {"update_unroll": 2}), ("algo", {"returns_pass": "critic"})])
-def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, section, change):
+def _with(cfg: Config, **changes) -> Config:
+    """cfg with "section.key" values replaced."""
+    for dotted, value in changes.items():
+        section, key = dotted.split(".")
+        cfg = dataclasses.replace(cfg, **{section: dataclasses.replace(getattr(cfg, section), **{key: value})})
+    return cfg
+
+
+@pytest.mark.parametrize("base, lever", [
+    ({}, {"train.update_unroll": 2}),
+    ({}, {"algo.returns_pass": "critic"}),
+    ({"algo.critic_update": "selected"}, {"algo.returns_pass": "critic"}),
+    ({"algo.name": "msac"}, {"algo.returns_pass": "critic"}),
+])
+def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, base, lever):
     """Unrolling the update scan, or computing J_k inside the critic loss's passes, changes the
-    program but not the result."""
+    program but not the result (C-MSAC with either critic update, and MSAC)."""
     state, _ = one_chunk  # a replay with rows in it, so the updates move the learner
     key = jax.random.PRNGKey(6)
-    variant = make_trainer(dataclasses.replace(CFG, **{section: dataclasses.replace(getattr(CFG, section), **change)}),
-                           ENV)
-    a, metrics_a = jax.jit(trainer.learn)(state.learner, state.replay, key, hp)
-    b, metrics_b = jax.jit(variant.learn)(state.learner, state.replay, key, hp)
+    reference = make_trainer(_with(CFG, **base), ENV) if base else trainer
+    variant = make_trainer(_with(CFG, **base, **lever), ENV)
+    learner = reference.init(jax.random.PRNGKey(0), hp).learner  # the reference's shapes (MSAC: one phase)
+    a, metrics_a = jax.jit(reference.learn)(learner, state.replay, key, hp)
+    b, metrics_b = jax.jit(variant.learn)(learner, state.replay, key, hp)
     assert not np.allclose(a.critic_params["params"]["Dense_0"]["kernel"],
-                           state.learner.critic_params["params"]["Dense_0"]["kernel"])
+                           learner.critic_params["params"]["Dense_0"]["kernel"])
     for x, y in zip(jax.tree.leaves(a), jax.tree.leaves(b)):
         np.testing.assert_allclose(x, y, rtol=1e-5, atol=1e-6)
-    for k in ("J/phase0", "J/phase1", "phase_fraction/phase0", "loss/critic"):
-        np.testing.assert_allclose(metrics_a[k], metrics_b[k], rtol=1e-5, atol=1e-6)
+    assert set(metrics_a) == set(metrics_b)
+    for k in metrics_a:
+        np.testing.assert_allclose(metrics_a[k], metrics_b[k], rtol=1e-5, atol=1e-6, err_msg=k)

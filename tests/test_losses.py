@@ -180,18 +180,23 @@ def test_merged_critic_pass_equals_returns_then_choice_then_loss(batch):
     actor = NETS.init_actor(jax.random.PRNGKey(9))
     init_obs = jax.random.normal(jax.random.PRNGKey(10), (3, A * O))
     key, returns_key, gamma = jax.random.PRNGKey(11), jax.random.PRNGKey(12), jnp.float32(0.9)
+    weights = jnp.array([0.0, 1.0])
+    returns = estimate_returns(NETS, critic, actor, init_obs, returns_key)
+    threshold = jnp.mean(returns[:, 0])[None]  # between the agents' J_0: one violates, one does not
 
-    def choose(returns):
-        phase = select_phase(returns, jnp.array([0.0]))
-        return phase, jax.nn.one_hot(phase, P)
+    def choose(r):
+        phase = select_phase(r, threshold)
+        # straight-through: the mask's value is the one-hot, but it is differentiable in r, so a
+        # gradient through the J rows would show up in the critic gradients
+        return phase, jax.nn.one_hot(phase, P) + r - jax.lax.stop_gradient(r)
 
     merged = jax.value_and_grad(losses.critic_loss_and_phase, has_aux=True)
     (loss, aux), grads = merged(critic, NETS, target, actor, LOG_ALPHA, batch, batch.phase_rewards, init_obs, choose,
-                                gamma, key, returns_key)
-    returns = estimate_returns(NETS, critic, actor, init_obs, returns_key)
+                                gamma, key, returns_key, weights)
     phase, mask = choose(returns)
+    assert sorted(np.asarray(phase).tolist()) == [0, 1]
     (ref_loss, ref_aux), ref_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
-        critic, NETS, target, actor, LOG_ALPHA, batch, batch.phase_rewards, mask, gamma, key)
+        critic, NETS, target, actor, LOG_ALPHA, batch, batch.phase_rewards, mask, gamma, key, weights)
     np.testing.assert_allclose(aux["returns"], returns, rtol=1e-5, atol=1e-6)
     np.testing.assert_array_equal(aux["phase"], phase)
     np.testing.assert_allclose(loss, ref_loss, rtol=1e-5)
