@@ -29,6 +29,7 @@ import numpy as np
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer, CheckpointError
+from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
 # Crash injection for the resume tests: SIGKILL this process once the metrics line of this env
@@ -183,6 +184,7 @@ def train_runs(
     before_compile(abstract_state) runs after shapes are known and before any compilation.
     """
     aliases = dict(aliases or {})
+    check_backend(base_cfg)
     mesh = parallel.make_mesh(base_cfg.train, len(run_cfgs) if batched else None)  # refuses bad layouts first
     prepare_run_dir(out, resume)
     runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]

@@ -29,7 +29,7 @@ from flax import struct
 
 from cmsac_jax import losses
 from cmsac_jax.acting import where_copies, rollout
-from cmsac_jax.config import Config
+from cmsac_jax.config import Config, ConfigError
 from cmsac_jax.hyperparams import Hyperparams
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
 from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
@@ -97,6 +97,16 @@ def _under_precision(fn: Callable, precision: Optional[str]) -> Callable:
             return fn(*args, **kwargs)
 
     return wrapped
+
+
+def check_backend(cfg: Config, backend: Optional[str] = None) -> None:
+    """Refuses settings that the backend (default: jax's) cannot run, naming the key and the fix."""
+    backend = backend or jax.default_backend()
+    if cfg.algo.matmul_precision == "bfloat16" and backend == "cpu":
+        raise ConfigError(
+            "algo.matmul_precision: 'bfloat16' needs a GPU (XLA's CPU backend does not round matmul operands to "
+            "bfloat16, and refuses the preset for some shapes); on a CPU use --set algo.matmul_precision=default"
+        )
 
 
 def make_trainer(cfg: Config, env: Env) -> Trainer:

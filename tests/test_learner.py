@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from cmsac_jax import Hyperparams, make_trainer, rollout
-from cmsac_jax.config import AlgoConfig, Config, TrainConfig
+from cmsac_jax.config import AlgoConfig, Config, ConfigError, TrainConfig
+from cmsac_jax.training import check_backend
 from cmsac_jax.toy import ToyLiftTilt
 
 ENV = ToyLiftTilt(episode_length=16, terminate_below=-0.5)
@@ -206,3 +207,11 @@ def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, base, leve
     assert set(metrics_a) == set(metrics_b)
     for k in metrics_a:
         np.testing.assert_allclose(metrics_a[k], metrics_b[k], rtol=1e-5, atol=1e-6, err_msg=k)
+
+
+def test_bfloat16_is_refused_on_a_cpu_only():
+    cfg = Config(algo=dataclasses.replace(CFG.algo, matmul_precision="bfloat16"), train=CFG.train)
+    with pytest.raises(ConfigError, match="algo.matmul_precision: 'bfloat16' needs a GPU.*matmul_precision=default"):
+        check_backend(cfg, "cpu")
+    check_backend(cfg, "gpu")
+    check_backend(CFG, "cpu")

@@ -4,6 +4,7 @@ import json
 import os
 import shutil
 
+import jax
 import pytest
 
 from conftest import run_cli
@@ -93,6 +94,8 @@ def test_resume_with_other_shapes_is_refused(smoke_run, tmp_path):
         (["--set", "sweep.algo.hidden_sizes=[[8],[16]]"], "sweep.algo.hidden_sizes: cannot be swept"),
         (["--config", "configs/nope.yaml"], "does not exist"),
         (["--resume"], "is not a run folder"),
+        pytest.param(["--set", "algo.matmul_precision=bfloat16"], "algo.matmul_precision: 'bfloat16' needs a GPU",
+                     marks=pytest.mark.skipif(jax.default_backend() != "cpu", reason="the refusal is CPU-only")),
     ],
 )
 def test_bad_config_stops_before_compiling(args, message, tmp_path):
