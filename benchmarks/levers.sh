@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run ("xla_more": the exhaustive Triton tiling search, which needs more than
-# the default 90 s a row, so set UPD_TIMEOUT, and session 3's XLA command-buffer row).
+# picks which groups run: "env", "updates" (the levers still open), "updates_more" (session 3
+# and 4 rows that did not pay: unrolling, cuBLAS, cuBLASLt, command buffers) and "tiling" (the
+# exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300).
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
@@ -40,12 +41,14 @@ if [[ " $groups " == *" updates "* ]]; then
   upd bf16 algo.matmul_precision=bfloat16
   upd returns_in_critic_pass algo.returns_pass=critic
   upd bf16_returns_in_critic_pass algo.matmul_precision=bfloat16 algo.returns_pass=critic
+  upd default_again
+fi
+if [[ " $groups " == *" updates_more "* ]]; then  # measured in session 4: none of these paid
   upd unroll4 train.update_unroll=4
   upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
   upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true
-  upd default_again
-fi
-if [[ " $groups " == *" xla_more "* ]]; then
-  upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
   upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
+fi
+if [[ " $groups " == *" tiling "* ]]; then  # compiles for minutes: set UPD_TIMEOUT
+  upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
 fi
