@@ -185,20 +185,18 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             selected = jax.nn.one_hot(phase, num_phases)
             return phase, selected if algo.critic_update == "selected" else jnp.ones_like(selected)
 
-        rewards = learner_rewards(batch.phase_rewards, hp)
+        # the critic losses' leading arguments: params, nets, targets, actors, temperatures, data
+        critic_args = (learner.critic_params, nets, learner.target_critic_params, learner.actor_params,
+                       learner.log_alpha, batch, learner_rewards(batch.phase_rewards, hp))
         if algo.returns_pass == "critic":  # J_k rows ride in the critic loss's actor and critic passes
             (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss_and_phase, has_aux=True)(
-                learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
-                batch, rewards, init_obs, choose, hp.gamma, k_critic, k_returns, entropy_weights,
-            )
+                *critic_args, init_obs, choose, hp.gamma, k_critic, k_returns, entropy_weights)
             returns, phase, phase_mask = critic_aux["returns"], critic_aux["phase"], critic_aux["phase_mask"]
         else:
             returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
             phase, phase_mask = choose(returns)
             (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
-                learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
-                batch, rewards, phase_mask, hp.gamma, k_critic, entropy_weights,
-            )
+                *critic_args, phase_mask, hp.gamma, k_critic, entropy_weights)
         selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
