@@ -61,6 +61,11 @@ class AlgoConfig:
     # over the m reset states, or extra rows of the "critic" loss's passes (same values up to
     # float rounding; see losses.critic_loss_and_phase). A speed lever, not yet measured on a GPU.
     returns_pass: Literal["own", "critic"] = "own"
+    # The actors' passes of an update: "own" samples at the next observations, at the m reset
+    # states and at the batch's observations in three passes; "shared" makes them rows of one
+    # pass, whose backward gives the actor loss's gradient (same values up to float rounding;
+    # see losses.actor_pass). A speed lever.
+    actor_pass: Literal["own", "shared"] = "own"
 
 
 @dataclass(frozen=True)

@@ -99,8 +99,27 @@ def critic_loss(
     Returns the loss (summed over agents, phases and twins; each critic's gradient is its own)
     and aux metrics.
     """
-    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key,
-                           entropy_weights)
+    next_actions, next_log_prob = nets.sample_actions(actor_params, split_agents(batch.next_obs, nets.num_agents), key)
+    return critic_loss_from_actions(critic_params, nets, target_critic_params, log_alpha, batch, rewards,
+                                    next_actions, next_log_prob, phase_mask, gamma, entropy_weights)
+
+
+def critic_loss_from_actions(
+    critic_params: Params,
+    nets: Networks,
+    target_critic_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    rewards: jax.Array,
+    next_actions: jax.Array,
+    next_log_prob: jax.Array,
+    phase_mask: jax.Array,
+    gamma: jax.Array,
+    entropy_weights: jax.Array | None = None,
+) -> tuple[jax.Array, dict]:
+    """`critic_loss` with the next actions `(A, B, act)` and their log-probs `(A, B)` given."""
+    target = _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
+                          entropy_weights)
     q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
     return _regression(q, target, batch, phase_mask)
 
@@ -132,17 +151,36 @@ def critic_loss_and_phase(
     init_obs: `(m, A*agent_obs)`. choose: returns `(A, P)` -> (phase `(A,)`, phase_mask `(A, P)`).
     Returns the loss and aux metrics, with "returns" `(A, P)`, "phase" and "phase_mask".
     """
-    num_agents, batch_size = nets.num_agents, batch.obs.shape[0]
-    next_agents = split_agents(batch.next_obs, num_agents)  # (A, B, agent_obs)
-    init_agents = split_agents(init_obs, num_agents)  # (A, m, agent_obs)
-    noise = jnp.concatenate([jax.random.normal(key, nets.action_shape(next_agents)),
-                             jax.random.normal(returns_key, nets.action_shape(init_agents))], axis=1)
-    actions, log_prob = nets.actions_from_noise(actor_params, jnp.concatenate([next_agents, init_agents], axis=1),
-                                                noise)  # (A, B+m, act), (A, B+m)
-    target = _soft_target(nets, target_critic_params, log_alpha, batch, actions[:, :batch_size],
-                          log_prob[:, :batch_size], rewards, gamma, entropy_weights)
+    ((next_actions, next_log_prob), (init_actions, _)), _ = actor_pass(
+        nets, actor_params, [split_agents(batch.next_obs, nets.num_agents), split_agents(init_obs, nets.num_agents)],
+        [key, returns_key])
+    return critic_loss_and_phase_from_actions(critic_params, nets, target_critic_params, log_alpha, batch, rewards,
+                                              init_obs, next_actions, next_log_prob, init_actions, choose, gamma,
+                                              entropy_weights)
+
+
+def critic_loss_and_phase_from_actions(
+    critic_params: Params,
+    nets: Networks,
+    target_critic_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    rewards: jax.Array,
+    init_obs: jax.Array,
+    next_actions: jax.Array,
+    next_log_prob: jax.Array,
+    init_actions: jax.Array,
+    choose: Callable[[jax.Array], tuple[jax.Array, jax.Array]],
+    gamma: jax.Array,
+    entropy_weights: jax.Array | None = None,
+) -> tuple[jax.Array, dict]:
+    """`critic_loss_and_phase` with the actors' samples given: at the next observations,
+    actions `(A, B, act)` and log-probs `(A, B)`; at the m reset states, actions `(A, m, act)`."""
+    batch_size = batch.obs.shape[0]
+    target = _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
+                          entropy_weights)
     q = nets.q_values(critic_params, jnp.concatenate([batch.obs, init_obs]),
-                      jnp.concatenate([batch.action, join_agents(actions[:, batch_size:])]))  # (A, P, 2, B+m)
+                      jnp.concatenate([batch.action, join_agents(init_actions)]))  # (A, P, 2, B+m)
     returns = jax.lax.stop_gradient(returns_from_q(q[..., batch_size:]))  # (A, P)
     phase, phase_mask = choose(returns)
     loss, aux = _regression(q[..., :batch_size], target, batch, phase_mask)
@@ -167,8 +205,21 @@ def actor_loss(
     own action, and the critic is queried on current-policy joint actions, as in the target).
     Returns the loss summed over agents and aux (with the per-agent log-probs `(A, B)`).
     """
-    obs_agents = split_agents(batch.obs, nets.num_agents)  # (A, B, agent_obs)
-    actions, log_prob = nets.sample_actions(actor_params, obs_agents, key)  # (A, B, act), (A, B)
+    actions, log_prob = nets.sample_actions(actor_params, split_agents(batch.obs, nets.num_agents), key)
+    return actor_objective(actions, log_prob, nets, critic_params, log_alpha, batch, phase)
+
+
+def actor_objective(
+    actions: jax.Array,
+    log_prob: jax.Array,
+    nets: Networks,
+    critic_params: Params,
+    log_alpha: jax.Array,
+    batch: Transition,
+    phase: jax.Array,
+) -> tuple[jax.Array, dict]:
+    """`actor_loss` as a function of the agents' samples at batch.obs: actions `(A, B, act)`
+    and log-probs `(A, B)` (reparameterized; their gradients lead to the actor parameters)."""
     frozen = jax.lax.stop_gradient(actions)
     own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
     joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)
@@ -192,3 +243,28 @@ def alpha_loss(
     gap = jax.lax.stop_gradient(jnp.sum((log_prob + target_entropy) * _row_weights(batch), axis=-1))  # (A,)
     per_agent = -jnp.exp(log_alpha) * gap
     return jnp.sum(per_agent), {"loss/alpha": jnp.mean(per_agent), "entropy": -jnp.mean(gap) + target_entropy}
+
+
+def actor_pass(
+    nets: Networks, actor_params: Params, obs_sets: list[jax.Array], keys: list[jax.Array]
+) -> tuple[list[tuple[jax.Array, jax.Array]], Callable]:
+    """The actors over several observation sets `(A, n_i, agent_obs)` as ONE pass (their rows
+    stacked), set i's noise drawn from keys[i] as `sample_actions` draws it.
+
+    Returns [(actions `(A, n_i, act)`, log-probs `(A, n_i)`)] per set and `grads(d_actions,
+    d_log_prob)`: the actor-parameter gradient of a loss whose cotangents for the LAST set are
+    given (the other sets get none), from the same pass.
+    """
+    sizes = [o.shape[1] for o in obs_sets]
+    noise = jnp.concatenate([jax.random.normal(k, nets.action_shape(o)) for o, k in zip(obs_sets, keys)], axis=1)
+    (actions, log_prob), vjp = jax.vjp(
+        lambda p: nets.actions_from_noise(p, jnp.concatenate(obs_sets, axis=1), noise), actor_params)
+    starts = [sum(sizes[:i]) for i in range(len(sizes))]
+    sets = [(actions[:, s:s + n], log_prob[:, s:s + n]) for s, n in zip(starts, sizes)]
+    lead = starts[-1]
+
+    def grads(d_actions: jax.Array, d_log_prob: jax.Array) -> Params:
+        pad = lambda d, full: jnp.concatenate([jnp.zeros_like(full[:, :lead]), d], axis=1)
+        return vjp((pad(d_actions, actions), pad(d_log_prob, log_prob)))[0]
+
+    return sets, grads

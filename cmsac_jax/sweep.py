@@ -54,6 +54,7 @@ _WHY_NOT = {
     "algo.violated_choice": _STRUCTURE,
     "algo.matmul_precision": _STRUCTURE,
     "algo.returns_pass": _STRUCTURE,
+    "algo.actor_pass": _STRUCTURE,
     "train.update_unroll": _STRUCTURE,
 }
 

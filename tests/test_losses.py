@@ -203,3 +203,29 @@ def test_merged_critic_pass_equals_returns_then_choice_then_loss(batch):
     np.testing.assert_allclose(aux["loss/critic"], ref_aux["loss/critic"], rtol=1e-5)
     for g, ref in zip(jax.tree.leaves(grads), jax.tree.leaves(ref_grads)):
         np.testing.assert_allclose(g, ref, rtol=1e-4, atol=1e-6)
+
+
+def test_one_actor_pass_gives_each_sets_samples_and_the_actor_loss_gradient(batch):
+    """actor_pass: set i's samples are `sample_actions` with keys[i], and the gradient from the
+    last set's cotangents is actor_loss's, untouched by the other sets' rows."""
+    actor = NETS.init_actor(jax.random.PRNGKey(13))
+    critic = NETS.init_critic(jax.random.PRNGKey(14))
+    phase = jnp.array([0, 1])
+    per_agent = lambda flat: jnp.moveaxis(flat.reshape(flat.shape[0], A, O), 1, 0)
+    sets = [per_agent(batch.next_obs), per_agent(jax.random.normal(jax.random.PRNGKey(15), (3, A * O))),
+            per_agent(batch.obs)]
+    keys = list(jax.random.split(jax.random.PRNGKey(16), 3))
+    samples, grads_from = losses.actor_pass(NETS, actor, sets, keys)
+    for (actions, log_prob), obs, key in zip(samples, sets, keys):
+        ref_actions, ref_log_prob = NETS.sample_actions(actor, obs, key)
+        np.testing.assert_allclose(actions, ref_actions, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(log_prob, ref_log_prob, rtol=1e-5, atol=1e-5)
+    (_, aux), sample_grads = jax.value_and_grad(losses.actor_objective, argnums=(0, 1), has_aux=True)(
+        *samples[-1], NETS, critic, LOG_ALPHA, batch, phase)
+    grads = grads_from(*sample_grads)
+    (_, ref_aux), ref_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
+        actor, NETS, critic, LOG_ALPHA, batch, phase, keys[-1])
+    np.testing.assert_allclose(aux["loss/actor"], ref_aux["loss/actor"], rtol=1e-5)
+    assert any(np.abs(g).max() > 1e-4 for g in jax.tree.leaves(ref_grads))
+    for g, ref in zip(jax.tree.leaves(grads), jax.tree.leaves(ref_grads)):
+        np.testing.assert_allclose(g, ref, rtol=1e-4, atol=1e-6)
