@@ -32,7 +32,7 @@ from cmsac_jax.acting import where_copies, rollout
 from cmsac_jax.config import Config, ConfigError
 from cmsac_jax.hyperparams import Hyperparams
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
-from cmsac_jax.phases import constraint_threshold, estimate_returns, returns_from_q, select_phase
+from cmsac_jax.phases import constraint_threshold, returns_from_q, select_phase
 from cmsac_jax.replay import ReplayBuffer, Transition, init_buffer, insert, sample
 
 
@@ -185,33 +185,38 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             selected = jax.nn.one_hot(phase, num_phases)
             return phase, selected if algo.critic_update == "selected" else jnp.ones_like(selected)
 
-        # the critic losses' leading arguments: params, nets, targets, [actors,] temperatures, data
-        head, tail = ((learner.critic_params, nets, learner.target_critic_params),
-                      (learner.log_alpha, batch, learner_rewards(batch.phase_rewards, hp)))
-        if algo.actor_pass == "shared":  # one actor pass: next obs, reset states, then obs (its backward is the actor's)
-            ((next_actions, next_log_prob), (init_actions, _), own_samples), actor_grads_from = losses.actor_pass(
-                nets, learner.actor_params,
-                [split_agents(batch.next_obs, num_agents), split_agents(init_obs, num_agents),
-                 split_agents(batch.obs, num_agents)], [k_critic, k_returns, k_actor])
-        if algo.returns_pass == "critic" and algo.actor_pass == "shared":
+        # The actors' samples: at the next observations (targets), the m reset states (J_k) and,
+        # with actor_pass "shared", the batch's observations (actor loss), each set with the key
+        # its own pass would use. Sets in one group are rows of one pass.
+        sets = {"next": (split_agents(batch.next_obs, num_agents), k_critic),
+                "init": (split_agents(init_obs, num_agents), k_returns),
+                "obs": (split_agents(batch.obs, num_agents), k_actor)}
+        if algo.actor_pass == "shared":
+            groups = [("next", "init", "obs")]
+        elif algo.returns_pass == "critic":  # J_k rows ride in the next observations' pass
+            groups = [("next", "init")]
+        else:
+            groups = [("next",), ("init",)]
+        samples = {}
+        for group in groups:
+            drawn, grads_from = losses.actor_pass(nets, learner.actor_params, [sets[g][0] for g in group],
+                                                  [sets[g][1] for g in group])
+            samples.update(zip(group, drawn))
+        (next_actions, next_log_prob), (init_actions, _) = samples["next"], samples["init"]
+
+        # the critic losses' leading arguments: params, nets, targets, temperatures, data
+        critic_args = (learner.critic_params, nets, learner.target_critic_params, learner.log_alpha, batch,
+                       learner_rewards(batch.phase_rewards, hp))
+        if algo.returns_pass == "critic":  # J_k rows ride in the online critics' pass too
             (_, critic_aux), critic_grads = jax.value_and_grad(
                 losses.critic_loss_and_phase_from_actions, has_aux=True)(
-                *head, *tail, init_obs, next_actions, next_log_prob, init_actions, choose, hp.gamma, entropy_weights)
-        elif algo.returns_pass == "critic":  # J_k rows ride in the critic loss's actor and critic passes
-            (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss_and_phase, has_aux=True)(
-                *head, learner.actor_params, *tail, init_obs, choose, hp.gamma, k_critic, k_returns, entropy_weights)
-        if algo.returns_pass == "critic":
+                *critic_args, init_obs, next_actions, next_log_prob, init_actions, choose, hp.gamma, entropy_weights)
             returns, phase, phase_mask = critic_aux["returns"], critic_aux["phase"], critic_aux["phase_mask"]
-        elif algo.actor_pass == "shared":
+        else:  # estimate_returns (Eq. 6) from the samples at the reset states
             returns = returns_from_q(nets.q_values(learner.critic_params, init_obs, join_agents(init_actions)))
-            phase, phase_mask = choose(returns)
+            phase, phase_mask = choose(returns)  # (A,), (A, P)
             (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss_from_actions, has_aux=True)(
-                *head, *tail, next_actions, next_log_prob, phase_mask, hp.gamma, entropy_weights)
-        else:
-            returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
-            phase, phase_mask = choose(returns)
-            (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
-                *head, learner.actor_params, *tail, phase_mask, hp.gamma, k_critic, entropy_weights)
+                *critic_args, next_actions, next_log_prob, phase_mask, hp.gamma, entropy_weights)
         selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
@@ -220,10 +225,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         critic_opt = where_copies(phase_mask > 0, critic_opt, learner.critic_opt_state)
 
         actor_args = (nets, critic_params, learner.log_alpha, batch, phase)
-        if algo.actor_pass == "shared":
+        if algo.actor_pass == "shared":  # the loss's gradients at the samples go back through the shared pass
             (_, actor_aux), sample_grads = jax.value_and_grad(losses.actor_objective, argnums=(0, 1), has_aux=True)(
-                *own_samples, *actor_args)
-            actor_grads = actor_grads_from(*sample_grads)
+                *samples["obs"], *actor_args)
+            actor_grads = grads_from(*sample_grads)
         else:
             (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
                 learner.actor_params, *actor_args, k_actor)
