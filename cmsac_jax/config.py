@@ -64,7 +64,8 @@ class AlgoConfig:
     # The actors' passes of an update: "own" samples at the next observations, at the m reset
     # states and at the batch's observations in three passes; "shared" makes them rows of one
     # pass, whose backward gives the actor loss's gradient (same values up to float rounding;
-    # see losses.actor_pass). A speed lever.
+    # see losses.actor_pass). A speed lever for GPUs, not yet measured on one; on a 2-core CPU
+    # it is 9% slower (docs/performance.md).
     actor_pass: Literal["own", "shared"] = "own"
 
 

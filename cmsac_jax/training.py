@@ -197,10 +197,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             groups = [("next", "init")]
         else:
             groups = [("next",), ("init",)]
-        samples = {}
+        samples, grads_from = {}, {}  # grads_from[set]: actor gradients from the cotangents of that group's last set
         for group in groups:
-            drawn, grads_from = losses.actor_pass(nets, learner.actor_params, [sets[g][0] for g in group],
-                                                  [sets[g][1] for g in group])
+            drawn, grads_from[group[-1]] = losses.actor_pass(nets, learner.actor_params, [sets[g][0] for g in group],
+                                                             [sets[g][1] for g in group])
             samples.update(zip(group, drawn))
         (next_actions, next_log_prob), (init_actions, _) = samples["next"], samples["init"]
 
@@ -228,7 +228,7 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         if algo.actor_pass == "shared":  # the loss's gradients at the samples go back through the shared pass
             (_, actor_aux), sample_grads = jax.value_and_grad(losses.actor_objective, argnums=(0, 1), has_aux=True)(
                 *samples["obs"], *actor_args)
-            actor_grads = grads_from(*sample_grads)
+            actor_grads = grads_from["obs"](*sample_grads)
         else:
             (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
                 learner.actor_params, *actor_args, k_actor)
