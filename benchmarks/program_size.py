@@ -11,6 +11,8 @@ Each --variant is NAME or NAME:key=value,key=value (config keys with --set synta
 from __future__ import annotations
 
 import argparse
+import gzip
+import os
 import re
 
 import jax
@@ -30,6 +32,8 @@ def main():
     ap.add_argument("--variant", action="append", default=None,
                     help="NAME or NAME:key=value,key=value (repeatable; default: default)")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--hlo-dir", default=None,
+                    help="also write each variant's optimized HLO there, as NAME.hlo.txt.gz")
     args = ap.parse_args()
     from cmsac_jax.training import Hyperparams, make_trainer
 
@@ -46,6 +50,10 @@ def main():
         state = trainer.init(jax.random.PRNGKey(0), hp)
         learn = jax.jit(lambda learner, key: trainer.learn(learner, state.replay, key, hp)[0])
         hlo = learn.lower(state.learner, jax.random.PRNGKey(1)).compile().as_text()
+        if args.hlo_dir:
+            os.makedirs(args.hlo_dir, exist_ok=True)
+            with gzip.open(os.path.join(args.hlo_dir, f"{name}.hlo.txt.gz"), "wt") as f:
+                f.write(hlo)
         rows.append({"variant": name, "sets": " ".join(sets) or "-", **count_ops(hlo)})
     report("ops in the compiled program of one update", rows, args.out)
 
