@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run: "env", "updates" (the levers still open, about 3 minutes),
+# picks which groups run: "env", "updates" (the levers still open, about 4 minutes),
 # "updates_more" (session 3 and 4 rows that did not pay: unrolling, cuBLAS, cuBLASLt, command
 # buffers, bfloat16 with J in the critic pass alone) and "tiling" (the
 # exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300).
@@ -42,7 +42,9 @@ if [[ " $groups " == *" updates "* ]]; then
   upd bf16 algo.matmul_precision=bfloat16
   upd returns_in_critic_pass algo.returns_pass=critic
   upd shared_actor_pass algo.actor_pass=shared
+  upd draws_ahead algo.draws=ahead
   upd bf16_critic_shared algo.matmul_precision=bfloat16 algo.returns_pass=critic algo.actor_pass=shared
+  upd all_four algo.matmul_precision=bfloat16 algo.returns_pass=critic algo.actor_pass=shared algo.draws=ahead
   upd default_again
 fi
 if [[ " $groups " == *" updates_more "* ]]; then  # measured in session 4: none of these paid

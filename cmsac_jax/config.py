@@ -67,6 +67,11 @@ class AlgoConfig:
     # see losses.actor_pass). A speed lever for GPUs, not yet measured on one; on a 2-core CPU
     # it is 9% slower (docs/performance.md).
     actor_pass: Literal["own", "shared"] = "own"
+    # Where an iteration's G updates make their random draws (replay rows, the actors' noise):
+    # "inside" each update, or all "ahead" of the update scan, as one draw and one replay gather
+    # for the G updates (the same numbers either way; see training.learn). A speed lever for
+    # GPUs, where each draw and gather inside the scan is a kernel launch per update.
+    draws: Literal["inside", "ahead"] = "inside"
 
 
 @dataclass(frozen=True)

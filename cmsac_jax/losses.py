@@ -151,9 +151,9 @@ def critic_loss_and_phase(
     init_obs: `(m, A*agent_obs)`. choose: returns `(A, P)` -> (phase `(A,)`, phase_mask `(A, P)`).
     Returns the loss and aux metrics, with "returns" `(A, P)`, "phase" and "phase_mask".
     """
+    obs_sets = [split_agents(batch.next_obs, nets.num_agents), split_agents(init_obs, nets.num_agents)]
     ((next_actions, next_log_prob), (init_actions, _)), _ = actor_pass(
-        nets, actor_params, [split_agents(batch.next_obs, nets.num_agents), split_agents(init_obs, nets.num_agents)],
-        [key, returns_key])
+        nets, actor_params, obs_sets, [jax.random.normal(k, nets.action_shape(o)) for o, k in zip(obs_sets, [key, returns_key])])
     return critic_loss_and_phase_from_actions(critic_params, nets, target_critic_params, log_alpha, batch, rewards,
                                               init_obs, next_actions, next_log_prob, init_actions, choose, gamma,
                                               entropy_weights)
@@ -246,17 +246,18 @@ def alpha_loss(
 
 
 def actor_pass(
-    nets: Networks, actor_params: Params, obs_sets: list[jax.Array], keys: list[jax.Array]
+    nets: Networks, actor_params: Params, obs_sets: list[jax.Array], noise_sets: list[jax.Array]
 ) -> tuple[list[tuple[jax.Array, jax.Array]], Callable]:
     """The actors over several observation sets `(A, n_i, agent_obs)` as ONE pass (their rows
-    stacked), set i's noise drawn from keys[i] as `sample_actions` draws it.
+    stacked), set i's samples from its standard-normal draws noise_sets[i] `(A, n_i, act)`
+    (`sample_actions` with key k is `actions_from_noise` with `normal(k, action_shape(obs))`).
 
     Returns [(actions `(A, n_i, act)`, log-probs `(A, n_i)`)] per set and `grads(d_actions,
     d_log_prob)`: the actor-parameter gradient of a loss whose cotangents for the LAST set are
     given (the other sets get none), from the same pass.
     """
     sizes = [o.shape[1] for o in obs_sets]
-    noise = jnp.concatenate([jax.random.normal(k, nets.action_shape(o)) for o, k in zip(obs_sets, keys)], axis=1)
+    noise = jnp.concatenate(noise_sets, axis=1)
     (actions, log_prob), vjp = jax.vjp(
         lambda p: nets.actions_from_noise(p, jnp.concatenate(obs_sets, axis=1), noise), actor_params)
     starts = [sum(sizes[:i]) for i in range(len(sizes))]

@@ -55,6 +55,7 @@ _WHY_NOT = {
     "algo.matmul_precision": _STRUCTURE,
     "algo.returns_pass": _STRUCTURE,
     "algo.actor_pass": _STRUCTURE,
+    "algo.draws": _STRUCTURE,
     "train.update_unroll": _STRUCTURE,
 }
 

@@ -33,7 +33,7 @@ from cmsac_jax.config import Config, ConfigError
 from cmsac_jax.hyperparams import Hyperparams
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
 from cmsac_jax.phases import constraint_threshold, returns_from_q, select_phase
-from cmsac_jax.replay import ReplayBuffer, Transition, init_buffer, insert, sample
+from cmsac_jax.replay import ReplayBuffer, Transition, gather, init_buffer, insert, sample_rows
 
 
 @struct.dataclass
@@ -176,9 +176,21 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             hparams=hp,
         )
 
-    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
-        """One gradient update: J_k estimate, phase selection, critic, actor, alpha, polyak."""
-        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+    def draw(replay: ReplayBuffer, key: jax.Array) -> tuple[jax.Array, dict]:
+        """One update's randomness from its key: the batch's replay rows (B,) and the actors'
+        standard-normal draws (A, n, act) at the next observations, the m reset states and the
+        batch's observations (the keys `sample` and `sample_actions` would be given)."""
+        k_sample, k_update = jax.random.split(key)
+        k_returns, k_critic, k_actor = jax.random.split(k_update, 3)
+        shape = lambda n: (num_agents, n, env.agent_action_size)
+        noise = {"next": jax.random.normal(k_critic, shape(algo.batch_size)),
+                 "init": jax.random.normal(k_returns, shape(algo.num_init_states)),
+                 "obs": jax.random.normal(k_actor, shape(algo.batch_size))}
+        return sample_rows(replay, k_sample, algo.batch_size), noise
+
+    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, noise: dict, hp: Hyperparams):
+        """One gradient update: J_k estimate, phase selection, critic, actor, alpha, polyak.
+        noise: the actors' normal draws per observation set, from `draw`."""
 
         def choose(returns):  # (A, P) -> phase (A,), phase_mask (A, P)
             phase = select_phase(returns, thresholds(hp), algo.violated_choice)
@@ -186,11 +198,10 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             return phase, selected if algo.critic_update == "selected" else jnp.ones_like(selected)
 
         # The actors' samples: at the next observations (targets), the m reset states (J_k) and,
-        # with actor_pass "shared", the batch's observations (actor loss), each set with the key
-        # its own pass would use. Sets in one group are rows of one pass.
-        sets = {"next": (split_agents(batch.next_obs, num_agents), k_critic),
-                "init": (split_agents(init_obs, num_agents), k_returns),
-                "obs": (split_agents(batch.obs, num_agents), k_actor)}
+        # with actor_pass "shared", the batch's observations (actor loss), each set from its own
+        # draws. Sets in one group are rows of one pass.
+        sets = {"next": split_agents(batch.next_obs, num_agents), "init": split_agents(init_obs, num_agents),
+                "obs": split_agents(batch.obs, num_agents)}
         if algo.actor_pass == "shared":
             groups = [("next", "init", "obs")]
         elif algo.returns_pass == "critic":  # J_k rows ride in the next observations' pass
@@ -199,8 +210,8 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             groups = [("next",), ("init",)]
         samples, grads_from = {}, {}  # grads_from[set]: actor gradients from the cotangents of that group's last set
         for group in groups:
-            drawn, grads_from[group[-1]] = losses.actor_pass(nets, learner.actor_params, [sets[g][0] for g in group],
-                                                             [sets[g][1] for g in group])
+            drawn, grads_from[group[-1]] = losses.actor_pass(nets, learner.actor_params, [sets[g] for g in group],
+                                                             [noise[g] for g in group])
             samples.update(zip(group, drawn))
         (next_actions, next_log_prob), (init_actions, _) = samples["next"], samples["init"]
 
@@ -230,8 +241,9 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
                 *samples["obs"], *actor_args)
             actor_grads = grads_from["obs"](*sample_grads)
         else:
-            (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
-                learner.actor_params, *actor_args, k_actor)
+            own_objective = lambda p: losses.actor_objective(*nets.actions_from_noise(p, sets["obs"], noise["obs"]),
+                                                             *actor_args)
+            (_, actor_aux), actor_grads = jax.value_and_grad(own_objective, has_aux=True)(learner.actor_params)
         actor_steps, actor_opt = adam.update(actor_grads, learner.actor_opt_state)
         actor_params = jax.tree.map(lambda p, u: p - hp.actor_lr * u, learner.actor_params, actor_steps)
 
@@ -262,16 +274,25 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
     update = _under_precision(update, precision)
 
     def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
-        """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
+        """updates_per_step updates; the m reset states for estimate_returns are drawn once here.
+        With algo.draws "ahead", every update's draws and batch are made before the update scan
+        (one draw and one gather for all G updates); "inside", each update makes its own. The
+        same keys give the same numbers either way."""
         k_init, k_updates = jax.random.split(key)
         init_obs = jax.vmap(env.reset)(jax.random.split(k_init, algo.num_init_states)).obs  # (m, A*agent_obs)
+        keys = jax.random.split(k_updates, train.updates_per_step)
+        if algo.draws == "ahead":
+            rows, noise = jax.vmap(lambda k: draw(replay, k))(keys)  # (G, B), (G, A, n, act)
+            xs = (gather(replay, rows), noise)
+            one = lambda learner, x: update(learner, x[0], init_obs, x[1], hp)
+        else:
+            xs = keys
 
-        def one(learner, k):
-            k_sample, k_update = jax.random.split(k)
-            return update(learner, sample(replay, k_sample, algo.batch_size), init_obs, k_update, hp)
+            def one(learner, k):
+                rows, noise = draw(replay, k)
+                return update(learner, gather(replay, rows), init_obs, noise, hp)
 
-        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step),
-                                        unroll=train.update_unroll)
+        learner, metrics = jax.lax.scan(one, learner, xs, unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
     def iteration(state: TrainState, _):

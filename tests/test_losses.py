@@ -206,8 +206,9 @@ def test_merged_critic_pass_equals_returns_then_choice_then_loss(batch):
 
 
 def test_one_actor_pass_gives_each_sets_samples_and_the_actor_loss_gradient(batch):
-    """actor_pass: set i's samples are `sample_actions` with keys[i], and the gradient from the
-    last set's cotangents is actor_loss's, untouched by the other sets' rows."""
+    """actor_pass: set i's samples from the normal draws of keys[i] are `sample_actions` with
+    keys[i], and the gradient from the last set's cotangents is actor_loss's, untouched by the
+    other sets' rows."""
     actor = NETS.init_actor(jax.random.PRNGKey(13))
     critic = NETS.init_critic(jax.random.PRNGKey(14))
     phase = jnp.array([0, 1])
@@ -215,7 +216,8 @@ def test_one_actor_pass_gives_each_sets_samples_and_the_actor_loss_gradient(batc
     sets = [per_agent(batch.next_obs), per_agent(jax.random.normal(jax.random.PRNGKey(15), (3, A * O))),
             per_agent(batch.obs)]
     keys = list(jax.random.split(jax.random.PRNGKey(16), 3))
-    samples, grads_from = losses.actor_pass(NETS, actor, sets, keys)
+    noise = [jax.random.normal(k, NETS.action_shape(o)) for o, k in zip(sets, keys)]
+    samples, grads_from = losses.actor_pass(NETS, actor, sets, noise)
     for (actions, log_prob), obs, key in zip(samples, sets, keys):
         ref_actions, ref_log_prob = NETS.sample_actions(actor, obs, key)
         np.testing.assert_allclose(actions, ref_actions, rtol=1e-5, atol=1e-6)
