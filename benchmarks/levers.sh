@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run: "env", "updates" (the levers still open, about 4 minutes),
+# picks which groups run: "env", "updates" (the update levers of sessions 4-6, about 4 minutes),
 # "updates_more" (session 3 and 4 rows that did not pay: unrolling, cuBLAS, cuBLASLt, command
 # buffers, bfloat16 with J in the critic pass alone) and "tiling" (the
 # exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300).

@@ -1,6 +1,7 @@
 """How big XLA makes one gradient update: matrix products and fusions (kernels, on a GPU) in the
-compiled program of a single update, per variant of the learner. A proxy that needs no timing:
-on a GPU the update is bound by its number of small kernels, not by arithmetic.
+compiled program of one iteration's updates (G = 4), in all and inside the update scan's loop
+body (what every update runs), per variant of the learner. A proxy that needs no timing: on a
+GPU the update is bound by its number of small kernels, not by arithmetic.
 
 Each --variant is NAME or NAME:key=value,key=value (config keys with --set syntax).
 
@@ -20,9 +21,61 @@ import jax
 from common import load_config, make_env, report
 
 
+def _computations(hlo: str) -> dict[str, list[str]]:
+    """Optimized HLO text -> {computation name: its instruction lines}."""
+    comps, cur = {}, None
+    for line in hlo.splitlines():
+        head = re.match(r"^(?:ENTRY )?%([\w.\-]+) .*\{$", line)
+        if head:
+            cur = comps.setdefault(head.group(1), [])
+        elif line.startswith("}"):
+            cur = None
+        elif cur is not None:
+            cur.append(line)
+    return comps
+
+
+def _reach(comps: dict, name: str, fused: set) -> list[str]:
+    """Instruction lines of `name` and of every non-fused computation it calls (while bodies,
+    conditional branches), each once."""
+    seen, todo, lines = set(), [name], []
+    while todo:
+        c = todo.pop()
+        if c in seen or c not in comps:
+            continue
+        seen.add(c)
+        lines += comps[c]
+        for line in comps[c]:
+            todo += [m for m in re.findall(r"(?:body|condition|to_apply|branch_computations=\{)[=%]*%?([\w.\-]+)", line)
+                     if m not in fused]
+    return lines
+
+
 def count_ops(hlo: str) -> dict:
-    """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text."""
-    return {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
+    """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
+    then the same counts inside the update scan's loop body (the while loop with the most dots,
+    what each update runs) and outside it (once per iteration)."""
+    out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
+    comps = _computations(hlo)
+    fused = {m for lines in comps.values() for line in lines for m in re.findall(r"calls=%([\w.\-]+)", line)}
+    bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
+    # dots fused into a fusion sit in its fused computation: count through `calls=`
+    def dots_in(lines):
+        n, seen, todo = 0, set(), list(lines)
+        for line in todo:
+            n += bool(re.search(r"\bdot\(", line))
+            for c in re.findall(r"calls=%([\w.\-]+)", line):
+                if c not in seen:
+                    seen.add(c)
+                    todo += comps.get(c, [])
+        return n
+    if bodies:
+        body = max(bodies, key=lambda b: dots_in(_reach(comps, b, fused)))
+        inside = _reach(comps, body, fused)
+        out["scan_dots"] = dots_in(inside)
+        out["scan_fusions"] = sum(bool(re.search(r"\bfusion\(", line)) for line in inside)
+        out["scan_custom_calls"] = sum(bool(re.search(r"\bcustom-call\(", line)) for line in inside)
+    return out
 
 
 def main():
@@ -43,19 +96,21 @@ def main():
         variants.append((name, [s for s in sets.split(",") if s]))
     rows = []
     for name, sets in variants:
-        cfg = load_config(args.config, args.set + sets + ["train.updates_per_step=1", "train.buffer_capacity=1000",
+        cfg = load_config(args.config, args.set + sets + ["train.updates_per_step=4", "train.buffer_capacity=1000",
                                                           "train.num_envs=4"])
         trainer = make_trainer(cfg, make_env(cfg))
         hp = Hyperparams.from_config(cfg.algo)
         state = trainer.init(jax.random.PRNGKey(0), hp)
-        learn = jax.jit(lambda learner, key: trainer.learn(learner, state.replay, key, hp)[0])
-        hlo = learn.lower(state.learner, jax.random.PRNGKey(1)).compile().as_text()
+        # The buffer is an argument, not a constant: XLA would fold the gathers from a constant
+        # (all-zero) buffer and merge passes that only look alike because their inputs are zeros.
+        learn = jax.jit(lambda learner, replay, key: trainer.learn(learner, replay, key, hp)[0])
+        hlo = learn.lower(state.learner, state.replay, jax.random.PRNGKey(1)).compile().as_text()
         if args.hlo_dir:
             os.makedirs(args.hlo_dir, exist_ok=True)
             with gzip.open(os.path.join(args.hlo_dir, f"{name}.hlo.txt.gz"), "wt") as f:
                 f.write(hlo)
         rows.append({"variant": name, "sets": " ".join(sets) or "-", **count_ops(hlo)})
-    report("ops in the compiled program of one update", rows, args.out)
+    report("ops in the compiled program of one iteration's G = 4 updates", rows, args.out)
 
 
 if __name__ == "__main__":
