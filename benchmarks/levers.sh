@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Speed levers measured, not assumed: each variant in its own process on the same machine,
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
-# picks which groups run: "env", "updates" (the update levers of sessions 4-6, about 4 minutes),
+# picks which groups run: "env", "updates" (the default and bfloat16, about 2 minutes),
 # "updates_more" (session 3 and 4 rows that did not pay: unrolling, cuBLAS, cuBLASLt, command
-# buffers, bfloat16 with J in the critic pass alone) and "tiling" (the
+# buffers) and "tiling" (the
 # exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300).
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
@@ -40,16 +40,10 @@ fi
 if [[ " $groups " == *" updates "* ]]; then
   upd default
   upd bf16 algo.matmul_precision=bfloat16
-  upd returns_in_critic_pass algo.returns_pass=critic
-  upd shared_actor_pass algo.actor_pass=shared
-  upd draws_ahead algo.draws=ahead
-  upd bf16_critic_shared algo.matmul_precision=bfloat16 algo.returns_pass=critic algo.actor_pass=shared
-  upd all_four algo.matmul_precision=bfloat16 algo.returns_pass=critic algo.actor_pass=shared algo.draws=ahead
   upd default_again
 fi
 if [[ " $groups " == *" updates_more "* ]]; then  # measured in session 4: none of these paid
   upd unroll4 train.update_unroll=4
-  upd bf16_returns_in_critic_pass algo.matmul_precision=bfloat16 algo.returns_pass=critic
   upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
   upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true
   upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"

@@ -6,7 +6,7 @@ GPU the update is bound by its number of small kernels, not by arithmetic.
 Each --variant is NAME or NAME:key=value,key=value (config keys with --set syntax).
 
   python benchmarks/program_size.py --config configs/paper_ellipse_cmsac.yaml \
-      --variant default --variant shared:algo.actor_pass=shared --out runs/bench/program_size.json
+      --variant default --variant bf16:algo.matmul_precision=bfloat16 --out runs/bench/program_size.json
 """
 
 from __future__ import annotations

@@ -58,22 +58,6 @@ class AlgoConfig:
     # rounds both operands to bfloat16 and accumulates in float32 (jax's BF16_BF16_F32 preset):
     # 11% more updates/s on an H100, but paper runs learned worse with it (docs/performance.md).
     matmul_precision: Literal["default", "bfloat16"] = "default"
-    # Where the J_k estimate (Eq. 6) is computed: "own" passes of the actors and online critics
-    # over the m reset states, or extra rows of the "critic" loss's passes (same values up to
-    # float rounding; see losses.critic_loss_and_phase). A speed lever that did not pay on an H100
-    # (XLA merges those passes itself; docs/performance.md).
-    returns_pass: Literal["own", "critic"] = "own"
-    # The actors' passes of an update: "own" samples at the next observations, at the m reset
-    # states and at the batch's observations in three passes; "shared" makes them rows of one
-    # pass, whose backward gives the actor loss's gradient (same values up to float rounding;
-    # see losses.actor_pass). A speed lever that did not pay: 9% slower on an H100 and on a
-    # 2-core CPU (docs/performance.md).
-    actor_pass: Literal["own", "shared"] = "own"
-    # Where an iteration's G updates make their random draws (replay rows, the actors' noise):
-    # "inside" each update, or all "ahead" of the update scan, as one draw and one replay gather
-    # for the G updates (the same numbers either way; see training.learn). A speed lever that
-    # was neutral on an H100 (docs/performance.md).
-    draws: Literal["inside", "ahead"] = "inside"
 
 
 @dataclass(frozen=True)

@@ -7,39 +7,16 @@ transitions contribute neither values nor gradients.
 
 from __future__ import annotations
 
-from typing import Callable
-
 import jax
 import jax.numpy as jnp
 
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
-from cmsac_jax.phases import returns_from_q
 from cmsac_jax.replay import Transition
 
 
 def _row_weights(batch: Transition) -> jax.Array:
     """(B,) weights summing to 1 over valid rows (all zero if none is valid)."""
     return batch.valid / jnp.maximum(jnp.sum(batch.valid), 1.0)
-
-
-def _soft_target(
-    nets: Networks,
-    target_critic_params: Params,
-    log_alpha: jax.Array,
-    batch: Transition,
-    next_actions: jax.Array,
-    next_log_prob: jax.Array,
-    rewards: jax.Array,
-    gamma: jax.Array,
-    entropy_weights: jax.Array | None,
-) -> jax.Array:
-    """Eq. 3 from the next actions `(A, B, act)` and their log-probs `(A, B)`; `(A, P, B)`."""
-    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
-    alpha = jnp.exp(log_alpha)  # (A,)
-    w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
-    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
-    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
-    return jax.lax.stop_gradient(target)
 
 
 def critic_target(
@@ -63,18 +40,12 @@ def critic_target(
     """
     next_obs_agents = split_agents(batch.next_obs, nets.num_agents)  # (A, B, agent_obs)
     next_actions, next_log_prob = nets.sample_actions(actor_params, next_obs_agents, key)  # (A, B, act), (A, B)
-    return _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
-                        entropy_weights)
-
-
-def _regression(q: jax.Array, target: jax.Array, batch: Transition, phase_mask: jax.Array) -> tuple[jax.Array, dict]:
-    """Eq. 2 of q `(A, P, 2, B)` against target `(A, P, B)`, phases weighted by phase_mask `(A, P)`."""
-    sq_err = jnp.square(q - target[:, :, None, :])
-    per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)
-    per_phase = jnp.sum(per_critic, axis=-1) * phase_mask  # (A, P)
-    num_trained = jnp.maximum(jnp.sum(phase_mask), 1.0)
-    aux = {"loss/critic": jnp.sum(per_phase) / num_trained, "q/mean": jnp.mean(q)}
-    return jnp.sum(per_phase), aux
+    next_q = nets.q_values(target_critic_params, batch.next_obs, join_agents(next_actions))  # (A, P, 2, B)
+    alpha = jnp.exp(log_alpha)  # (A,)
+    w = jnp.ones(next_q.shape[1]) if entropy_weights is None else entropy_weights  # (P,)
+    next_v = jnp.min(next_q, axis=2) - alpha[:, None, None] * w[None, :, None] * next_log_prob[:, None, :]  # (A, P, B)
+    target = rewards.T[None] + gamma * (1.0 - batch.terminated)[None, None] * next_v  # (A, P, B)
+    return jax.lax.stop_gradient(target)
 
 
 def critic_loss(
@@ -99,92 +70,15 @@ def critic_loss(
     Returns the loss (summed over agents, phases and twins; each critic's gradient is its own)
     and aux metrics.
     """
-    next_actions, next_log_prob = nets.sample_actions(actor_params, split_agents(batch.next_obs, nets.num_agents), key)
-    return critic_loss_from_actions(critic_params, nets, target_critic_params, log_alpha, batch, rewards,
-                                    next_actions, next_log_prob, phase_mask, gamma, entropy_weights)
-
-
-def critic_loss_from_actions(
-    critic_params: Params,
-    nets: Networks,
-    target_critic_params: Params,
-    log_alpha: jax.Array,
-    batch: Transition,
-    rewards: jax.Array,
-    next_actions: jax.Array,
-    next_log_prob: jax.Array,
-    phase_mask: jax.Array,
-    gamma: jax.Array,
-    entropy_weights: jax.Array | None = None,
-) -> tuple[jax.Array, dict]:
-    """`critic_loss` with the next actions `(A, B, act)` and their log-probs `(A, B)` given."""
-    target = _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
-                          entropy_weights)
+    target = critic_target(nets, target_critic_params, actor_params, log_alpha, batch, rewards, gamma, key,
+                           entropy_weights)
     q = nets.q_values(critic_params, batch.obs, batch.action)  # (A, P, 2, B)
-    return _regression(q, target, batch, phase_mask)
-
-
-def critic_loss_and_phase(
-    critic_params: Params,
-    nets: Networks,
-    target_critic_params: Params,
-    actor_params: Params,
-    log_alpha: jax.Array,
-    batch: Transition,
-    rewards: jax.Array,
-    init_obs: jax.Array,
-    choose: Callable[[jax.Array], tuple[jax.Array, jax.Array]],
-    gamma: jax.Array,
-    key: jax.Array,
-    returns_key: jax.Array,
-    entropy_weights: jax.Array | None = None,
-) -> tuple[jax.Array, dict]:
-    """`estimate_returns` (Eq. 6), the phase choice (Eq. 7) and `critic_loss` in one set of passes.
-
-    J is the online critics' min-twin value at m reset states, with the current actors, which
-    is what the critic loss also evaluates: the m rows ride along with the batch through the
-    actors' pass (next observations; noise from `key`, reset states; noise from `returns_key`)
-    and the online critics' pass, so they add rows to those matrix products instead of passes
-    of their own. They carry no gradient. The result equals `estimate_returns` with
-    `returns_key`, then `choose`, then `critic_loss` with `key`, up to float rounding.
-
-    init_obs: `(m, A*agent_obs)`. choose: returns `(A, P)` -> (phase `(A,)`, phase_mask `(A, P)`).
-    Returns the loss and aux metrics, with "returns" `(A, P)`, "phase" and "phase_mask".
-    """
-    obs_sets = [split_agents(batch.next_obs, nets.num_agents), split_agents(init_obs, nets.num_agents)]
-    ((next_actions, next_log_prob), (init_actions, _)), _ = actor_pass(
-        nets, actor_params, obs_sets, [jax.random.normal(k, nets.action_shape(o)) for o, k in zip(obs_sets, [key, returns_key])])
-    return critic_loss_and_phase_from_actions(critic_params, nets, target_critic_params, log_alpha, batch, rewards,
-                                              init_obs, next_actions, next_log_prob, init_actions, choose, gamma,
-                                              entropy_weights)
-
-
-def critic_loss_and_phase_from_actions(
-    critic_params: Params,
-    nets: Networks,
-    target_critic_params: Params,
-    log_alpha: jax.Array,
-    batch: Transition,
-    rewards: jax.Array,
-    init_obs: jax.Array,
-    next_actions: jax.Array,
-    next_log_prob: jax.Array,
-    init_actions: jax.Array,
-    choose: Callable[[jax.Array], tuple[jax.Array, jax.Array]],
-    gamma: jax.Array,
-    entropy_weights: jax.Array | None = None,
-) -> tuple[jax.Array, dict]:
-    """`critic_loss_and_phase` with the actors' samples given: at the next observations,
-    actions `(A, B, act)` and log-probs `(A, B)`; at the m reset states, actions `(A, m, act)`."""
-    batch_size = batch.obs.shape[0]
-    target = _soft_target(nets, target_critic_params, log_alpha, batch, next_actions, next_log_prob, rewards, gamma,
-                          entropy_weights)
-    q = nets.q_values(critic_params, jnp.concatenate([batch.obs, init_obs]),
-                      jnp.concatenate([batch.action, join_agents(init_actions)]))  # (A, P, 2, B+m)
-    returns = jax.lax.stop_gradient(returns_from_q(q[..., batch_size:]))  # (A, P)
-    phase, phase_mask = choose(returns)
-    loss, aux = _regression(q[..., :batch_size], target, batch, phase_mask)
-    return loss, {**aux, "returns": returns, "phase": phase, "phase_mask": phase_mask}
+    sq_err = jnp.square(q - target[:, :, None, :])
+    per_critic = jnp.sum(sq_err * _row_weights(batch), axis=-1)  # (A, P, 2)
+    per_phase = jnp.sum(per_critic, axis=-1) * phase_mask  # (A, P)
+    num_trained = jnp.maximum(jnp.sum(phase_mask), 1.0)
+    aux = {"loss/critic": jnp.sum(per_phase) / num_trained, "q/mean": jnp.mean(q)}
+    return jnp.sum(per_phase), aux
 
 
 def actor_loss(
@@ -205,21 +99,8 @@ def actor_loss(
     own action, and the critic is queried on current-policy joint actions, as in the target).
     Returns the loss summed over agents and aux (with the per-agent log-probs `(A, B)`).
     """
-    actions, log_prob = nets.sample_actions(actor_params, split_agents(batch.obs, nets.num_agents), key)
-    return actor_objective(actions, log_prob, nets, critic_params, log_alpha, batch, phase)
-
-
-def actor_objective(
-    actions: jax.Array,
-    log_prob: jax.Array,
-    nets: Networks,
-    critic_params: Params,
-    log_alpha: jax.Array,
-    batch: Transition,
-    phase: jax.Array,
-) -> tuple[jax.Array, dict]:
-    """`actor_loss` as a function of the agents' samples at batch.obs: actions `(A, B, act)`
-    and log-probs `(A, B)` (reparameterized; their gradients lead to the actor parameters)."""
+    obs_agents = split_agents(batch.obs, nets.num_agents)  # (A, B, agent_obs)
+    actions, log_prob = nets.sample_actions(actor_params, obs_agents, key)  # (A, B, act), (A, B)
     frozen = jax.lax.stop_gradient(actions)
     own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
     joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)
@@ -243,29 +124,3 @@ def alpha_loss(
     gap = jax.lax.stop_gradient(jnp.sum((log_prob + target_entropy) * _row_weights(batch), axis=-1))  # (A,)
     per_agent = -jnp.exp(log_alpha) * gap
     return jnp.sum(per_agent), {"loss/alpha": jnp.mean(per_agent), "entropy": -jnp.mean(gap) + target_entropy}
-
-
-def actor_pass(
-    nets: Networks, actor_params: Params, obs_sets: list[jax.Array], noise_sets: list[jax.Array]
-) -> tuple[list[tuple[jax.Array, jax.Array]], Callable]:
-    """The actors over several observation sets `(A, n_i, agent_obs)` as ONE pass (their rows
-    stacked), set i's samples from its standard-normal draws noise_sets[i] `(A, n_i, act)`
-    (`sample_actions` with key k is `actions_from_noise` with `normal(k, action_shape(obs))`).
-
-    Returns [(actions `(A, n_i, act)`, log-probs `(A, n_i)`)] per set and `grads(d_actions,
-    d_log_prob)`: the actor-parameter gradient of a loss whose cotangents for the LAST set are
-    given (the other sets get none), from the same pass.
-    """
-    sizes = [o.shape[1] for o in obs_sets]
-    noise = jnp.concatenate(noise_sets, axis=1)
-    (actions, log_prob), vjp = jax.vjp(
-        lambda p: nets.actions_from_noise(p, jnp.concatenate(obs_sets, axis=1), noise), actor_params)
-    starts = [sum(sizes[:i]) for i in range(len(sizes))]
-    sets = [(actions[:, s:s + n], log_prob[:, s:s + n]) for s, n in zip(starts, sizes)]
-    lead = starts[-1]
-
-    def grads(d_actions: jax.Array, d_log_prob: jax.Array) -> Params:
-        pad = lambda d, full: jnp.concatenate([jnp.zeros_like(full[:, :lead]), d], axis=1)
-        return vjp((pad(d_actions, actions), pad(d_log_prob, log_prob)))[0]
-
-    return sets, grads

@@ -101,16 +101,8 @@ class Networks:
     def sample_actions(self, actor_params: Params, obs: jax.Array, key: jax.Array) -> tuple[jax.Array, jax.Array]:
         """Reparameterized samples: actions `(num_agents, ..., agent_action)` in (-1, 1) and
         their log-probabilities `(num_agents, ...)`."""
-        return self.actions_from_noise(actor_params, obs, jax.random.normal(key, self.action_shape(obs)))
-
-    def action_shape(self, obs: jax.Array) -> tuple[int, ...]:
-        """`(num_agents, ..., agent_action)` for obs `(num_agents, ..., agent_obs)`."""
-        return obs.shape[:-1] + (self.agent_action_size,)
-
-    def actions_from_noise(self, actor_params: Params, obs: jax.Array, noise: jax.Array) -> tuple[jax.Array, jax.Array]:
-        """`sample_actions` with the standard-normal draws given: noise `(num_agents, ..., agent_action)`."""
         mean, log_std = self.actor_dist(actor_params, obs)
-        pre_tanh = mean + jnp.exp(log_std) * noise
+        pre_tanh = mean + jnp.exp(log_std) * jax.random.normal(key, mean.shape)
         return jnp.tanh(pre_tanh), tanh_gaussian_log_prob(pre_tanh, mean, log_std)
 
     def deterministic_actions(self, actor_params: Params, obs: jax.Array) -> jax.Array:

@@ -38,11 +38,6 @@ def estimate_returns(
     obs_agents = split_agents(init_obs, nets.num_agents)  # (num_agents, m, agent_obs)
     actions, _ = nets.sample_actions(actor_params, obs_agents, key)  # (num_agents, m, agent_action)
     q = nets.q_values(critic_params, init_obs, join_agents(actions))  # (num_agents, num_phases, 2, m)
-    return returns_from_q(q)
-
-
-def returns_from_q(q: jax.Array) -> jax.Array:
-    """Eq. 6 from the critics' values at the m initial states: `(A, P, 2, m)` -> `(A, P)`."""
     return jnp.mean(jnp.min(q, axis=2), axis=-1)
 
 

@@ -84,16 +84,7 @@ def insert(buffer: ReplayBuffer, batch: Transition) -> ReplayBuffer:
     )
 
 
-def sample_rows(buffer: ReplayBuffer, key: jax.Array, batch_size: int) -> jax.Array:
-    """The int32 (batch_size,) rows `sample` takes: uniform over the rows written so far."""
-    return jax.random.randint(key, (batch_size,), 0, jnp.maximum(buffer.size, 1))
-
-
-def gather(buffer: ReplayBuffer, rows: jax.Array) -> Transition:
-    """The transitions at rows (any shape S): leaves (*S, ...)."""
-    return jax.tree.map(lambda x: x[rows], buffer.data)
-
-
 def sample(buffer: ReplayBuffer, key: jax.Array, batch_size: int) -> Transition:
     """Uniform over the rows written so far; leaves (batch_size, ...)."""
-    return gather(buffer, sample_rows(buffer, key, batch_size))
+    idx = jax.random.randint(key, (batch_size,), 0, jnp.maximum(buffer.size, 1))
+    return jax.tree.map(lambda x: x[idx], buffer.data)

@@ -53,9 +53,6 @@ _WHY_NOT = {
     "algo.critic_update": _STRUCTURE,
     "algo.violated_choice": _STRUCTURE,
     "algo.matmul_precision": _STRUCTURE,
-    "algo.returns_pass": _STRUCTURE,
-    "algo.actor_pass": _STRUCTURE,
-    "algo.draws": _STRUCTURE,
     "train.update_unroll": _STRUCTURE,
 }
 

@@ -32,8 +32,8 @@ from cmsac_jax.acting import where_copies, rollout
 from cmsac_jax.config import Config, ConfigError
 from cmsac_jax.hyperparams import Hyperparams
 from cmsac_jax.networks import Networks, Params, join_agents, split_agents
-from cmsac_jax.phases import constraint_threshold, returns_from_q, select_phase
-from cmsac_jax.replay import ReplayBuffer, Transition, gather, init_buffer, insert, sample_rows
+from cmsac_jax.phases import constraint_threshold, estimate_returns, select_phase
+from cmsac_jax.replay import ReplayBuffer, Transition, init_buffer, insert, sample
 
 
 @struct.dataclass
@@ -176,74 +176,27 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
             hparams=hp,
         )
 
-    def draw(replay: ReplayBuffer, key: jax.Array) -> tuple[jax.Array, dict]:
-        """One update's randomness from its key: the batch's replay rows (B,) and the actors'
-        standard-normal draws (A, n, act) at the next observations, the m reset states and the
-        batch's observations (the keys `sample` and `sample_actions` would be given)."""
-        k_sample, k_update = jax.random.split(key)
-        k_returns, k_critic, k_actor = jax.random.split(k_update, 3)
-        shape = lambda n: (num_agents, n, env.agent_action_size)
-        noise = {"next": jax.random.normal(k_critic, shape(algo.batch_size)),
-                 "init": jax.random.normal(k_returns, shape(algo.num_init_states)),
-                 "obs": jax.random.normal(k_actor, shape(algo.batch_size))}
-        return sample_rows(replay, k_sample, algo.batch_size), noise
-
-    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, noise: dict, hp: Hyperparams):
-        """One gradient update: J_k estimate, phase selection, critic, actor, alpha, polyak.
-        noise: the actors' normal draws per observation set, from `draw`."""
-
-        def choose(returns):  # (A, P) -> phase (A,), phase_mask (A, P)
-            phase = select_phase(returns, thresholds(hp), algo.violated_choice)
-            selected = jax.nn.one_hot(phase, num_phases)
-            return phase, selected if algo.critic_update == "selected" else jnp.ones_like(selected)
-
-        # The actors' samples: at the next observations (targets), the m reset states (J_k) and,
-        # with actor_pass "shared", the batch's observations (actor loss), each set from its own
-        # draws. Sets in one group are rows of one pass.
-        sets = {"next": split_agents(batch.next_obs, num_agents), "init": split_agents(init_obs, num_agents),
-                "obs": split_agents(batch.obs, num_agents)}
-        if algo.actor_pass == "shared":
-            groups = [("next", "init", "obs")]
-        elif algo.returns_pass == "critic":  # J_k rows ride in the next observations' pass
-            groups = [("next", "init")]
-        else:
-            groups = [("next",), ("init",)]
-        samples, grads_from = {}, {}  # grads_from[set]: actor gradients from the cotangents of that group's last set
-        for group in groups:
-            drawn, grads_from[group[-1]] = losses.actor_pass(nets, learner.actor_params, [sets[g] for g in group],
-                                                             [noise[g] for g in group])
-            samples.update(zip(group, drawn))
-        (next_actions, next_log_prob), (init_actions, _) = samples["next"], samples["init"]
-
-        # the critic losses' leading arguments: params, nets, targets, temperatures, data
-        critic_args = (learner.critic_params, nets, learner.target_critic_params, learner.log_alpha, batch,
-                       learner_rewards(batch.phase_rewards, hp))
-        if algo.returns_pass == "critic":  # J_k rows ride in the online critics' pass too
-            (_, critic_aux), critic_grads = jax.value_and_grad(
-                losses.critic_loss_and_phase_from_actions, has_aux=True)(
-                *critic_args, init_obs, next_actions, next_log_prob, init_actions, choose, hp.gamma, entropy_weights)
-            returns, phase, phase_mask = critic_aux["returns"], critic_aux["phase"], critic_aux["phase_mask"]
-        else:  # estimate_returns (Eq. 6) from the samples at the reset states
-            returns = returns_from_q(nets.q_values(learner.critic_params, init_obs, join_agents(init_actions)))
-            phase, phase_mask = choose(returns)  # (A,), (A, P)
-            (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss_from_actions, has_aux=True)(
-                *critic_args, next_actions, next_log_prob, phase_mask, hp.gamma, entropy_weights)
+    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
+        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
+        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+        returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
+        phase = select_phase(returns, thresholds(hp), algo.violated_choice)  # (A,)
         selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
+        phase_mask = selected if algo.critic_update == "selected" else jnp.ones_like(selected)
+
+        (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
+            learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
+            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic, entropy_weights,
+        )
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
         # Phases left out of this update keep their parameters AND their Adam state.
         critic_params = where_copies(phase_mask > 0, critic_params, learner.critic_params)
         critic_opt = where_copies(phase_mask > 0, critic_opt, learner.critic_opt_state)
 
-        actor_args = (nets, critic_params, learner.log_alpha, batch, phase)
-        if algo.actor_pass == "shared":  # the loss's gradients at the samples go back through the shared pass
-            (_, actor_aux), sample_grads = jax.value_and_grad(losses.actor_objective, argnums=(0, 1), has_aux=True)(
-                *samples["obs"], *actor_args)
-            actor_grads = grads_from["obs"](*sample_grads)
-        else:
-            own_objective = lambda p: losses.actor_objective(*nets.actions_from_noise(p, sets["obs"], noise["obs"]),
-                                                             *actor_args)
-            (_, actor_aux), actor_grads = jax.value_and_grad(own_objective, has_aux=True)(learner.actor_params)
+        (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
+            learner.actor_params, nets, critic_params, learner.log_alpha, batch, phase, k_actor
+        )
         actor_steps, actor_opt = adam.update(actor_grads, learner.actor_opt_state)
         actor_params = jax.tree.map(lambda p, u: p - hp.actor_lr * u, learner.actor_params, actor_steps)
 
@@ -274,25 +227,16 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
     update = _under_precision(update, precision)
 
     def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
-        """updates_per_step updates; the m reset states for estimate_returns are drawn once here.
-        With algo.draws "ahead", every update's draws and batch are made before the update scan
-        (one draw and one gather for all G updates); "inside", each update makes its own. The
-        same keys give the same numbers either way."""
+        """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
         k_init, k_updates = jax.random.split(key)
         init_obs = jax.vmap(env.reset)(jax.random.split(k_init, algo.num_init_states)).obs  # (m, A*agent_obs)
-        keys = jax.random.split(k_updates, train.updates_per_step)
-        if algo.draws == "ahead":
-            rows, noise = jax.vmap(lambda k: draw(replay, k))(keys)  # (G, B), (G, A, n, act)
-            xs = (gather(replay, rows), noise)
-            one = lambda learner, x: update(learner, x[0], init_obs, x[1], hp)
-        else:
-            xs = keys
 
-            def one(learner, k):
-                rows, noise = draw(replay, k)
-                return update(learner, gather(replay, rows), init_obs, noise, hp)
+        def one(learner, k):
+            k_sample, k_update = jax.random.split(k)
+            return update(learner, sample(replay, k_sample, algo.batch_size), init_obs, k_update, hp)
 
-        learner, metrics = jax.lax.scan(one, learner, xs, unroll=train.update_unroll)
+        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step),
+                                        unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
     def iteration(state: TrainState, _):

@@ -55,7 +55,6 @@ def test_sweep_shorthand_in_yaml(tmp_path):
         ("train.buffer_capacity=10", "train.buffer_capacity: must hold at least one step of every copy"),
         ("train.num_envs", "expected KEY=VALUE"),
         ("train.update_unroll=3", "train.update_unroll: must be > 0 and divide train.updates_per_step=1, got 3"),
-        ("algo.returns_pass=none", "algo.returns_pass: 'none' is not allowed; choose one of 'own', 'critic'"),
         ("algo.matmul_precision=fp8", "algo.matmul_precision: 'fp8' is not allowed; choose one of 'default', 'bfloat16'"),
     ],
 )

@@ -186,19 +186,10 @@ def _with(cfg: Config, **changes) -> Config:
 
 @pytest.mark.parametrize("base, lever", [
     ({}, {"train.update_unroll": 2}),
-    ({}, {"algo.returns_pass": "critic"}),
-    ({"algo.critic_update": "selected"}, {"algo.returns_pass": "critic"}),
-    ({"algo.name": "msac"}, {"algo.returns_pass": "critic"}),
-    ({}, {"algo.actor_pass": "shared"}),
-    ({"algo.critic_update": "selected"}, {"algo.actor_pass": "shared", "algo.returns_pass": "critic"}),
-    ({}, {"algo.draws": "ahead"}),
-    ({"algo.critic_update": "selected"}, {"algo.draws": "ahead", "algo.actor_pass": "shared",
-                                          "algo.returns_pass": "critic", "train.update_unroll": 2}),
+    ({"algo.critic_update": "selected"}, {"train.update_unroll": 2}),
 ])
 def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, base, lever):
-    """Unrolling the update scan, computing J_k inside the critic loss's passes, one actor pass
-    for the whole update, or the updates' draws made ahead of the scan change the program but
-    not the result (C-MSAC with either critic update, and MSAC)."""
+    """Unrolling the update scan changes the program but not the result."""
     state, _ = one_chunk  # a replay with rows in it, so the updates move the learner
     key = jax.random.PRNGKey(6)
     reference = make_trainer(_with(CFG, **base), ENV) if base else trainer
