@@ -1,0 +1,76 @@
+"""Where a finished run's wall-clock time went, from its metrics.jsonl (and paper_run.sh's
+timing.json): the first chunk (compiling the training program), the other chunks at a plain
+chunk's median, what the chunks with an evaluation or after a checkpoint took beyond that
+median, and the process time outside the chunk loop (imports, scene, init, the step-0
+evaluation, the last checkpoint).
+
+The runner stamps each row's wall_s after that chunk's evaluation and before its checkpoint, so
+a checkpoint's time lands in the next row; a row evaluated at its own env step carries
+eval/env_steps == env_steps.
+
+  python benchmarks/run_timeline.py docs/bench/h100-2026-12-14-s6/paper_seed0_default_metrics.jsonl \
+      --timing docs/bench/h100-2026-12-14-s6/paper_seed0_default_timing.json --checkpoint-every 5000000
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import numpy as np
+
+
+def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None) -> dict:
+    """Seconds per part of the run, from its metrics rows (the step-0 row first). A chunk that
+    both evaluated and followed a checkpoint counts as an evaluation."""
+    chunks = [r for r in rows if r["env_steps"] > 0]
+    deltas = np.diff([0.0] + [r["wall_s"] for r in chunks])  # per chunk; the loop starts at wall_s 0
+    evaluated = np.array([r.get("eval/env_steps") == r["env_steps"] for r in chunks])
+    after_ckpt = np.zeros(len(chunks), bool)
+    if checkpoint_every:
+        steps = [0] + [r["env_steps"] for r in chunks]
+        crossed = [a // checkpoint_every != b // checkpoint_every for a, b in zip(steps[:-1], steps[1:])]
+        after_ckpt[1:] = crossed[:-1]  # the checkpoint written after chunk i shows in chunk i + 1's time
+    rest = np.arange(len(chunks)) > 0  # the first chunk compiles the training program
+    plain = rest & ~evaluated & ~after_ckpt
+    median = float(np.median(deltas[plain]))
+    out = {
+        "first_chunk_s": float(deltas[0]),
+        "chunks_after_first": int(rest.sum()),
+        "plain_chunk_median_s": median,
+        "chunks_at_median_s": median * int(rest.sum()),
+        "evaluations": int((rest & evaluated).sum()),
+        "evaluation_extra_s": float(np.sum(deltas[rest & evaluated] - median)),
+        "checkpoints_seen": int((rest & after_ckpt & ~evaluated).sum()),
+        "checkpoint_extra_s": float(np.sum(deltas[rest & after_ckpt & ~evaluated] - median)),
+        "loop_s": float(chunks[-1]["wall_s"]),
+    }
+    if process_s is not None:
+        out["process_s"] = process_s
+        out["before_loop_and_after_s"] = process_s - out["loop_s"]
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("metrics", help="a run's metrics.jsonl")
+    ap.add_argument("--timing", default=None, help="paper_run.sh's timing.json (for the time before the loop)")
+    ap.add_argument("--checkpoint-every", type=int, default=None, help="the run's train.checkpoint_every")
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    with open(args.metrics) as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    process_s = None
+    if args.timing:
+        with open(args.timing) as f:
+            process_s = json.load(f)["process_s"]
+    out = timeline(rows, args.checkpoint_every, process_s)
+    for k, v in out.items():
+        print(f"{k:>22s}  {v:.2f}" if isinstance(v, float) else f"{k:>22s}  {v}")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump(out, f, indent=2)
+
+
+if __name__ == "__main__":
+    main()
