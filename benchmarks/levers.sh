@@ -42,7 +42,7 @@ if [[ " $groups " == *" updates "* ]]; then
   upd bf16 algo.matmul_precision=bfloat16
   upd default_again
 fi
-if [[ " $groups " == *" updates_more "* ]]; then  # measured in session 4: none of these paid
+if [[ " $groups " == *" updates_more "* ]]; then  # measured in sessions 3 and 4: none of these paid
   upd unroll4 train.update_unroll=4
   upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
   upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true

@@ -46,15 +46,17 @@ def _reach(comps: dict, name: str, fused: set) -> list[str]:
         seen.add(c)
         lines += comps[c]
         for line in comps[c]:
-            todo += [m for m in re.findall(r"(?:body|condition|to_apply|branch_computations=\{)[=%]*%?([\w.\-]+)", line)
-                     if m not in fused]
+            called = re.findall(r"(?:body|condition|to_apply|true_computation|false_computation)=%([\w.\-]+)", line)
+            for branches in re.findall(r"branch_computations=\{([^}]*)\}", line):
+                called += re.findall(r"%([\w.\-]+)", branches)
+            todo += [m for m in called if m not in fused]
     return lines
 
 
 def count_ops(hlo: str) -> dict:
     """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
     then the same counts inside the update scan's loop body (the while loop with the most dots,
-    what each update runs) and outside it (once per iteration)."""
+    what each update runs)."""
     out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
     comps = _computations(hlo)
     fused = {m for lines in comps.values() for line in lines for m in re.findall(r"calls=%([\w.\-]+)", line)}

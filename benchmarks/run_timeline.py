@@ -33,6 +33,9 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
         after_ckpt[1:] = crossed[:-1]  # the checkpoint written after chunk i shows in chunk i + 1's time
     rest = np.arange(len(chunks)) > 0  # the first chunk compiles the training program
     plain = rest & ~evaluated & ~after_ckpt
+    if not plain.any():
+        raise SystemExit("run_timeline.py: no chunk without an evaluation or a checkpoint to take a plain "
+                         "chunk's time from; the run is too short for this split")
     median = float(np.median(deltas[plain]))
     out = {
         "first_chunk_s": float(deltas[0]),
@@ -55,7 +58,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("metrics", help="a run's metrics.jsonl")
     ap.add_argument("--timing", default=None, help="paper_run.sh's timing.json (for the time before the loop)")
-    ap.add_argument("--checkpoint-every", type=int, default=None, help="the run's train.checkpoint_every")
+    ap.add_argument("--checkpoint-every", type=int, default=None,
+                    help="the run's train.checkpoint_every (without it, checkpoints count as plain chunks)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     with open(args.metrics) as f:

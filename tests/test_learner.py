@@ -194,7 +194,7 @@ def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, base, leve
     key = jax.random.PRNGKey(6)
     reference = make_trainer(_with(CFG, **base), ENV) if base else trainer
     variant = make_trainer(_with(CFG, **base, **lever), ENV)
-    learner = reference.init(jax.random.PRNGKey(0), hp).learner  # the reference's shapes (MSAC: one phase)
+    learner = reference.init(jax.random.PRNGKey(0), hp).learner
     a, metrics_a = jax.jit(reference.learn)(learner, state.replay, key, hp)
     b, metrics_b = jax.jit(variant.learn)(learner, state.replay, key, hp)
     assert not np.allclose(a.critic_params["params"]["Dense_0"]["kernel"],
