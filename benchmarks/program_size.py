@@ -35,9 +35,9 @@ def _computations(hlo: str) -> dict[str, list[str]]:
     return comps
 
 
-def _reach(comps: dict, name: str, fused: set) -> list[str]:
-    """Instruction lines of `name` and of every non-fused computation it calls (while bodies,
-    conditional branches), each once."""
+def _reach(comps: dict, name: str, into_fusions: bool = False) -> list[str]:
+    """Instruction lines of `name` and of every computation it runs (while bodies and conditions,
+    conditional branches, reducers; with into_fusions, fused computations too), each once."""
     seen, todo, lines = set(), [name], []
     while todo:
         c = todo.pop()
@@ -46,37 +46,32 @@ def _reach(comps: dict, name: str, fused: set) -> list[str]:
         seen.add(c)
         lines += comps[c]
         for line in comps[c]:
-            called = re.findall(r"(?:body|condition|to_apply|true_computation|false_computation)=%([\w.\-]+)", line)
+            todo += re.findall(r"(?:body|condition|to_apply|true_computation|false_computation)=%([\w.\-]+)", line)
             for branches in re.findall(r"branch_computations=\{([^}]*)\}", line):
-                called += re.findall(r"%([\w.\-]+)", branches)
-            todo += [m for m in called if m not in fused]
+                todo += re.findall(r"%([\w.\-]+)", branches)
+            if into_fusions:
+                todo += re.findall(r"calls=%([\w.\-]+)", line)
     return lines
+
+
+def _count(pattern: str, lines: list[str]) -> int:
+    return sum(bool(re.search(pattern, line)) for line in lines)
 
 
 def count_ops(hlo: str) -> dict:
     """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
     then the same counts inside the update scan's loop body (the while loop with the most dots,
-    what each update runs)."""
+    what each update runs; its dots counted inside its fusions too)."""
     out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
     comps = _computations(hlo)
-    fused = {m for lines in comps.values() for line in lines for m in re.findall(r"calls=%([\w.\-]+)", line)}
     bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
-    # dots fused into a fusion sit in its fused computation: count through `calls=`
-    def dots_in(lines):
-        n, seen, todo = 0, set(), list(lines)
-        for line in todo:
-            n += bool(re.search(r"\bdot\(", line))
-            for c in re.findall(r"calls=%([\w.\-]+)", line):
-                if c not in seen:
-                    seen.add(c)
-                    todo += comps.get(c, [])
-        return n
     if bodies:
-        body = max(bodies, key=lambda b: dots_in(_reach(comps, b, fused)))
-        inside = _reach(comps, body, fused)
-        out["scan_dots"] = dots_in(inside)
-        out["scan_fusions"] = sum(bool(re.search(r"\bfusion\(", line)) for line in inside)
-        out["scan_custom_calls"] = sum(bool(re.search(r"\bcustom-call\(", line)) for line in inside)
+        dots = lambda body: _count(r"\bdot\(", _reach(comps, body, into_fusions=True))
+        body = max(bodies, key=dots)
+        inside = _reach(comps, body)
+        out["scan_dots"] = dots(body)
+        out["scan_fusions"] = _count(r"\bfusion\(", inside)
+        out["scan_custom_calls"] = _count(r"\bcustom-call\(", inside)
     return out
 
 

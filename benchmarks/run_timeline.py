@@ -8,6 +8,10 @@ The runner stamps each row's wall_s after that chunk's evaluation and before its
 a checkpoint's time lands in the next row; a row evaluated at its own env step carries
 eval/env_steps == env_steps.
 
+Given a run folder, it reads metrics.jsonl, timing.json (if paper_run.sh wrote one) and
+train.checkpoint_every from config.yaml; given a metrics file, pass the other two:
+
+  python benchmarks/run_timeline.py runs/paper-ellipse-cmsac
   python benchmarks/run_timeline.py docs/bench/h100-2026-12-14-s6/paper_seed0_default_metrics.jsonl \
       --timing docs/bench/h100-2026-12-14-s6/paper_seed0_default_timing.json --checkpoint-every 5000000
 """
@@ -16,14 +20,21 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 
 import numpy as np
+import yaml
+
+from compare_runs import read
 
 
 def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None) -> dict:
     """Seconds per part of the run, from its metrics rows (the step-0 row first). A chunk that
     both evaluated and followed a checkpoint counts as an evaluation."""
     chunks = [r for r in rows if r["env_steps"] > 0]
+    if not any("eval/env_steps" in r for r in chunks):
+        raise SystemExit("run_timeline.py: the metrics carry no eval/env_steps (a run from an older runner), so "
+                         "the chunks that evaluated cannot be told apart")
     deltas = np.diff([0.0] + [r["wall_s"] for r in chunks])  # per chunk; the loop starts at wall_s 0
     evaluated = np.array([r.get("eval/env_steps") == r["env_steps"] for r in chunks])
     after_ckpt = np.zeros(len(chunks), bool)
@@ -56,19 +67,26 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("metrics", help="a run's metrics.jsonl")
-    ap.add_argument("--timing", default=None, help="paper_run.sh's timing.json (for the time before the loop)")
+    ap.add_argument("run", help="a run folder, or its metrics.jsonl")
+    ap.add_argument("--timing", default=None,
+                    help="paper_run.sh's timing.json (for the time outside the loop; default: the run folder's)")
     ap.add_argument("--checkpoint-every", type=int, default=None,
-                    help="the run's train.checkpoint_every (without it, checkpoints count as plain chunks)")
+                    help="the run's train.checkpoint_every (default: the run folder's config.yaml; without "
+                         "either, checkpoints count as plain chunks)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
-    with open(args.metrics) as f:
-        rows = [json.loads(line) for line in f if line.strip()]
+    folder = args.run if os.path.isdir(args.run) else None
+    timing, every = args.timing, args.checkpoint_every
+    if folder and timing is None and os.path.isfile(os.path.join(folder, "timing.json")):
+        timing = os.path.join(folder, "timing.json")
+    if folder and every is None:
+        with open(os.path.join(folder, "config.yaml")) as f:
+            every = yaml.safe_load(f)["train"]["checkpoint_every"]
     process_s = None
-    if args.timing:
-        with open(args.timing) as f:
+    if timing:
+        with open(timing) as f:
             process_s = json.load(f)["process_s"]
-    out = timeline(rows, args.checkpoint_every, process_s)
+    out = timeline(read(args.run), every, process_s)
     for k, v in out.items():
         print(f"{k:>22s}  {v:.2f}" if isinstance(v, float) else f"{k:>22s}  {v}")
     if args.out:
