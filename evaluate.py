@@ -316,6 +316,9 @@ def main(argv=None) -> int:
                 out = os.path.join("evals", "-vs-".join(os.path.basename(os.path.normpath(r)) for r in args.run))
         if os.path.exists(out):
             raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")
+        from cmsac_jax import compile_cache
+
+        compile_cache.enable()
         runs = [load_run(r, args.step) for r in args.run]
         names = [r.name for r in runs]
         if len(set(names)) != len(names):

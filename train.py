@@ -80,6 +80,9 @@ def main(argv=None) -> int:
         from cmsac_jax.runner import prepare_run_dir
 
         prepare_run_dir(out, args.resume)
+        from cmsac_jax import compile_cache
+
+        compile_cache.enable()
         import envs
 
         env = envs.from_config(cfg.env)

@@ -1,8 +1,11 @@
 """Where a finished run's wall-clock time went, from its metrics.jsonl (and paper_run.sh's
-timing.json): the first chunk (compiling the training program), the other chunks at a plain
-chunk's median, what the chunks with an evaluation or after a checkpoint took beyond that
-median, and the process time outside the chunk loop (imports, scene, init, the step-0
-evaluation, the last checkpoint).
+timing.json): compilation, the chunks at a plain chunk's median, what the chunks with an
+evaluation or after a checkpoint took beyond that median, and the process time outside the
+chunk loop (imports, scene, compilation, init, the step-0 evaluation, the last checkpoint).
+
+A run whose summary.json has `compile_s` compiled its programs before the loop (the runner
+does since session 7): every chunk is a training chunk. Older runs compiled inside their first
+chunk, which is then reported apart as `first_chunk_s`.
 
 The runner stamps each row's wall_s after that chunk's evaluation and before its checkpoint, so
 a checkpoint's time lands in the next row; a row evaluated at its own env step carries
@@ -28,9 +31,11 @@ import yaml
 from compare_runs import read
 
 
-def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None) -> dict:
+def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None,
+             compile_s: float | None = None) -> dict:
     """Seconds per part of the run, from its metrics rows (the step-0 row first). A chunk that
-    both evaluated and followed a checkpoint counts as an evaluation."""
+    both evaluated and followed a checkpoint counts as an evaluation. compile_s: the summary's
+    (compiled before the loop); None: the first chunk compiled."""
     chunks = [r for r in rows if r["env_steps"] > 0]
     if not any("eval/env_steps" in r for r in chunks):
         raise SystemExit("run_timeline.py: the metrics carry no eval/env_steps (a run from an older runner), so "
@@ -42,15 +47,16 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
         steps = [0] + [r["env_steps"] for r in chunks]
         crossed = [a // checkpoint_every != b // checkpoint_every for a, b in zip(steps[:-1], steps[1:])]
         after_ckpt[1:] = crossed[:-1]  # the checkpoint written after chunk i shows in chunk i + 1's time
-    rest = np.arange(len(chunks)) > 0  # the first chunk compiles the training program
+    # chunks timed as training: all of them, or all but the first when it compiled the program
+    rest = np.arange(len(chunks)) >= (0 if compile_s is not None else 1)
     plain = rest & ~evaluated & ~after_ckpt
     if not plain.any():
         raise SystemExit("run_timeline.py: no chunk without an evaluation or a checkpoint to take a plain "
                          "chunk's time from; the run is too short for this split")
     median = float(np.median(deltas[plain]))
-    out = {
-        "first_chunk_s": float(deltas[0]),
-        "chunks_after_first": int(rest.sum()),
+    out = {"compile_s": compile_s} if compile_s is not None else {"first_chunk_s": float(deltas[0])}
+    out.update({
+        "training_chunks": int(rest.sum()),
         "plain_chunk_median_s": median,
         "chunks_at_median_s": median * int(rest.sum()),
         "evaluations": int((rest & evaluated).sum()),
@@ -58,7 +64,7 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
         "checkpoints_seen": int((rest & after_ckpt & ~evaluated).sum()),
         "checkpoint_extra_s": float(np.sum(deltas[rest & after_ckpt & ~evaluated] - median)),
         "loop_s": float(chunks[-1]["wall_s"]),
-    }
+    })
     if process_s is not None:
         out["process_s"] = process_s
         out["before_loop_and_after_s"] = process_s - out["loop_s"]
@@ -82,11 +88,14 @@ def main():
     if folder and every is None:
         with open(os.path.join(folder, "config.yaml")) as f:
             every = yaml.safe_load(f)["train"]["checkpoint_every"]
-    process_s = None
+    process_s, compile_s = None, None
+    if folder and os.path.isfile(os.path.join(folder, "summary.json")):
+        with open(os.path.join(folder, "summary.json")) as f:
+            compile_s = json.load(f).get("compile_s")
     if timing:
         with open(timing) as f:
             process_s = json.load(f)["process_s"]
-    out = timeline(read(args.run), every, process_s)
+    out = timeline(read(args.run), every, process_s, compile_s)
     for k, v in out.items():
         print(f"{k:>22s}  {v:.2f}" if isinstance(v, float) else f"{k:>22s}  {v}")
     if args.out:

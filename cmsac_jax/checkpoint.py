@@ -7,6 +7,10 @@ Layout of `<run>/checkpoints/<env_steps>/`:
   meta/   JSON: env steps, chunk index, and the shape signature of `state` (path, shape, dtype per
           leaf), used to refuse a resume whose config changes shapes before anything is restored.
 
+Saves are asynchronous: `save` returns once the arrays are copied to host memory (so the caller
+may donate or overwrite the device buffers at once), and the files are written in the background
+while training goes on. The next `save`, `wait` and `close` wait for the one in flight.
+
 Orbax writes each step into a temporary folder and renames it when complete, so a process killed
 mid-save leaves no step that looks finished. A finished step whose files were damaged afterwards
 fails to restore; `restore_latest` then falls back to the previous good step and says so.
@@ -83,7 +87,7 @@ class Checkpointer:
         self.directory = os.path.abspath(directory)
         options = ocp.CheckpointManagerOptions(
             max_to_keep=max_to_keep,
-            enable_async_checkpointing=False,
+            enable_async_checkpointing=not read_only,
             create=not read_only,
             read_only=read_only,
         )
@@ -94,7 +98,8 @@ class Checkpointer:
         return sorted(self._manager.all_steps())
 
     def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:
-        """Saves `state` (None: the actor alone, as a sweep's per-run folders do) and the actor."""
+        """Starts saving `state` (None: the actor alone, as a sweep's per-run folders do) and the
+        actor; returns once they are copied off the device (see `wait`)."""
         items = {"actor": ocp.args.StandardSave(_flat(actor_params))}
         meta = dict(meta, step=int(step), signature=None)
         if state is not None:
@@ -102,6 +107,9 @@ class Checkpointer:
             meta["signature"] = shape_signature(state)
         items["meta"] = ocp.args.JsonSave(meta)
         self._manager.save(int(step), args=ocp.args.Composite(**items), force=True)
+
+    def wait(self) -> None:
+        """Blocks until the save in flight (if any) is complete on disk."""
         self._manager.wait_until_finished()
 
     def meta(self, step: int) -> dict:

@@ -21,6 +21,7 @@ import os
 import signal
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Mapping, Sequence
 
 import jax
@@ -33,7 +34,7 @@ from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
 # Crash injection for the resume tests: SIGKILL this process once the metrics line of this env
-# step is written (and its checkpoint, if it is a checkpoint step), as a kill -9 would.
+# step is written and every checkpoint saved so far (this step's too) is on disk, as a kill -9 would.
 KILL_AT_ENV_VAR = "CMSAC_KILL_AT_STEP"
 
 
@@ -129,6 +130,17 @@ class _Progress:
             self._bar.close()
 
 
+def compile_programs(programs: Mapping[str, tuple[Any, tuple]]) -> tuple[dict, float]:
+    """Compiles each jitted function ahead of its first call, for its arguments (arrays or
+    ShapeDtypeStructs), all at once: XLA compiles outside the GIL, so the evaluation program and
+    `init` compile while the training chunk does. Returns ({name: compiled}, wall seconds)."""
+    t = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=len(programs)) as pool:
+        futures = {name: pool.submit(lambda f=f, a=a: f.lower(*a).compile()) for name, (f, a) in programs.items()}
+        compiled = {name: future.result() for name, future in futures.items()}
+    return compiled, time.perf_counter() - t
+
+
 @dataclasses.dataclass
 class Run:
     """One grid point: its folder, config, and the metrics written so far."""
@@ -148,6 +160,7 @@ class RunResult:
     runs: list
     summary: dict
     state: Any
+    compile_s: float = 0.0
 
     @property
     def rows(self) -> list:
@@ -232,6 +245,14 @@ def train_runs(
             for r in runs:
                 r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
             print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
+    # Every program the loop calls, compiled at once before it starts (after a restore, whose
+    # shape check must refuse a mismatched config before any compilation).
+    programs = {"chunk": (run_chunk, (abstract,)), "evaluate": (evaluate, (abstract, eval_keys(0)))}
+    if state is None:
+        programs["init"] = (init, init_args)
+    compiled, compile_s = compile_programs(programs)
+    run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
+    print(f"compiled the training and evaluation programs in {compile_s:.1f} s", file=sys.stderr)
     with open(os.path.join(out, "config.yaml"), "w") as f:
         f.write(config_lib.dump(base_cfg))
     if batched:
@@ -301,6 +322,8 @@ def train_runs(
                     root_ckpt.save(env_steps, state, actors, meta)
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
             if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
+                for c in run_ckpts + [root_ckpt]:
+                    c.wait()  # the kill comes after every save started so far is on disk
                 os.kill(os.getpid(), signal.SIGKILL)
     finally:
         bar.close()
@@ -309,13 +332,13 @@ def train_runs(
 
     summaries = []
     for r in runs:
-        s = run_summary(r.cfg, r.rows)
+        s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s)
         summaries.append(s)
         with open(os.path.join(r.out, "summary.json"), "w") as f:
             json.dump(s, f, indent=2)
         if plot:
             plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
-    return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
+    return RunResult(out=out, runs=runs, summary=summaries[0], state=state, compile_s=compile_s)
 
 
 def _postfix(row: dict) -> dict:

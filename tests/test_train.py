@@ -33,6 +33,8 @@ def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
     assert steps and steps[-1] == 1600
     summary = json.loads((out / "summary.json").read_text())
     assert summary["env_steps"] == 1600 and "eval/target_reward" in summary["final"]
+    assert summary["compile_s"] > 0  # compiled ahead of the loop, timed apart from it
+    assert "compiled the training and evaluation programs in" in proc.stderr
     assert "done:" in proc.stdout
 
 
