@@ -16,8 +16,10 @@ out, t0, t1 = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 s = json.load(open(f"{out}/summary.json"))
 rows = [json.loads(l) for l in open(f"{out}/metrics.jsonl")]
 first = next(r for r in rows if r["env_steps"] > 0)
-timing = {"process_s": t1 - t0, "train_loop_s": s["wall_s"], "first_chunk_s_incl_compile": first["wall_s"],
-          "env_steps": s["env_steps"], "steady_env_steps_per_s": rows[-1]["env_steps_per_s"]}
+# compile_s: the runner compiles before the loop (warm when the compilation cache held the programs)
+timing = {"process_s": t1 - t0, "compile_s": s.get("compile_s"), "train_loop_s": s["wall_s"],
+          "first_chunk_s": first["wall_s"], "env_steps": s["env_steps"],
+          "steady_env_steps_per_s": rows[-1]["env_steps_per_s"]}
 json.dump(timing, open(f"{out}/timing.json", "w"), indent=2)
 print(json.dumps(timing, indent=2))
 PY
