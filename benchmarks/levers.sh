@@ -3,7 +3,8 @@
 # against the default in the same call. Results land in $1. LEVERS (default "env updates")
 # picks which groups run: "env", "updates" (the default and bfloat16, about 2 minutes),
 # "updates_more" (session 3 and 4 rows that did not pay: unrolling, cuBLAS, cuBLASLt, command
-# buffers) and "tiling" (the
+# buffers), "graphs" (session 7: the update loop as one CUDA graph whose independent kernels
+# may run concurrently) and "tiling" (the
 # exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300).
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
@@ -30,7 +31,7 @@ upd() {  # name, then the variant's assignments: config keys (with a dot) or env
     if [[ ${s%%=*} == *.* ]]; then sets+=(--set "$s"); else envs+=("$s"); fi
   done
   env "${envs[@]}" timeout "${UPD_TIMEOUT:-90}" python3 benchmarks/update_throughput.py --config $paper --batch-sizes 512 \
-    --updates 1000 "${sets[@]}" --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror"
+    --updates 1000 "${sets[@]}" --out "$out/updates_$name.json" 2>&1 | grep -E "cmsac|rror|nknown"
 }
 if [[ " $groups " == *" env "* ]]; then
   envb default
@@ -47,6 +48,14 @@ if [[ " $groups " == *" updates_more "* ]]; then  # measured in sessions 3 and 4
   upd cublas XLA_FLAGS=--xla_gpu_enable_triton_gemm=false
   upd cublaslt XLA_FLAGS=--xla_gpu_enable_cublaslt=true
   upd cmdbuf_while XLA_FLAGS="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
+fi
+if [[ " $groups " == *" graphs "* ]]; then  # session 7: CUDA graphs whose independent kernels may run at once
+  cmdbuf="--xla_gpu_enable_command_buffer=FUSION,CUBLAS,CUBLASLT,CUSTOM_CALL,CUDNN,CONDITIONAL,WHILE --xla_gpu_graph_min_graph_size=1"
+  upd default
+  upd graph_concurrent XLA_FLAGS="$cmdbuf --xla_gpu_command_buffer_scheduling_mode=CONCURRENT"
+  upd graph_concurrent_unrolled XLA_FLAGS="$cmdbuf --xla_gpu_command_buffer_scheduling_mode=CONCURRENT --xla_gpu_command_buffer_unroll_loops=true"
+  upd graph_concurrent_region XLA_FLAGS="$cmdbuf --xla_gpu_graph_enable_concurrent_region=true"
+  upd default_again
 fi
 if [[ " $groups " == *" tiling "* ]]; then  # compiles for minutes: set UPD_TIMEOUT
   upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
