@@ -245,6 +245,12 @@ def train_runs(
             for r in runs:
                 r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
             print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
+    with open(os.path.join(out, "config.yaml"), "w") as f:
+        f.write(config_lib.dump(base_cfg))
+    if batched:
+        for r in runs:
+            with open(os.path.join(r.out, "config.yaml"), "w") as f:
+                f.write(config_lib.dump(r.cfg))
     # Every program the loop calls, compiled at once before it starts (after a restore, whose
     # shape check must refuse a mismatched config before any compilation).
     programs = {"chunk": (run_chunk, (abstract,)), "evaluate": (evaluate, (abstract, eval_keys(0)))}
@@ -253,12 +259,6 @@ def train_runs(
     compiled, compile_s = compile_programs(programs)
     run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
     print(f"compiled the training and evaluation programs in {compile_s:.1f} s", file=sys.stderr)
-    with open(os.path.join(out, "config.yaml"), "w") as f:
-        f.write(config_lib.dump(base_cfg))
-    if batched:
-        for r in runs:
-            with open(os.path.join(r.out, "config.yaml"), "w") as f:
-                f.write(config_lib.dump(r.cfg))
     if state is None:
         state = init(*init_args)
         for r in runs:
