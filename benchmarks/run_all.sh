@@ -26,7 +26,7 @@ bench train_e2e 90 python3 benchmarks/train_e2e.py --config $paper --chunks 2 --
 bench sweep_scaling 170 python3 benchmarks/sweep_scaling.py --config $paper --runs 1,4,16 --chunks 1 \
   --set train.chunk_iterations=20 --set train.num_envs=256 --set train.buffer_capacity=200000 \
   --out "$out/sweep_scaling.json"
-bench compile_time 85 python3 benchmarks/compile_time.py --config $paper --modes cold,warm \
+bench compile_time 75 python3 benchmarks/compile_time.py --config $paper --modes cold,warm \
   --out "$out/compile_time.json"
 bench profile_step 150 python3 benchmarks/profile_step.py --config $paper --iterations 20 \
   --out "$out/profile_step.json"

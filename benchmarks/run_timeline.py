@@ -82,6 +82,7 @@ def main():
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     folder = args.run if os.path.isdir(args.run) else None
+    here = folder or os.path.dirname(os.path.abspath(args.run))  # a metrics file may sit in its run folder
     timing, every = args.timing, args.checkpoint_every
     if folder and timing is None and os.path.isfile(os.path.join(folder, "timing.json")):
         timing = os.path.join(folder, "timing.json")
@@ -89,8 +90,8 @@ def main():
         with open(os.path.join(folder, "config.yaml")) as f:
             every = yaml.safe_load(f)["train"]["checkpoint_every"]
     process_s, compile_s = None, None
-    if folder and os.path.isfile(os.path.join(folder, "summary.json")):
-        with open(os.path.join(folder, "summary.json")) as f:
+    if os.path.isfile(os.path.join(here, "summary.json")):
+        with open(os.path.join(here, "summary.json")) as f:
             compile_s = json.load(f).get("compile_s")
     if timing:
         with open(timing) as f:

@@ -8,8 +8,9 @@ Layout of `<run>/checkpoints/<env_steps>/`:
           leaf), used to refuse a resume whose config changes shapes before anything is restored.
 
 Saves are asynchronous: `save` returns once the arrays are copied to host memory (so the caller
-may donate or overwrite the device buffers at once), and the files are written in the background
-while training goes on. The next `save`, `wait` and `close` wait for the one in flight.
+may donate or overwrite the device buffers at once; on a CPU the host copy may be a view, and
+donation then gets a fresh buffer), and the files are written in the background while training
+goes on. The next `save`, `wait` and `close` wait for the one in flight.
 
 Orbax writes each step into a temporary folder and renames it when complete, so a process killed
 mid-save leaves no step that looks finished. A finished step whose files were damaged afterwards
@@ -88,6 +89,7 @@ class Checkpointer:
         options = ocp.CheckpointManagerOptions(
             max_to_keep=max_to_keep,
             enable_async_checkpointing=not read_only,
+            cleanup_tmp_directories=not read_only,  # what a process killed mid-save left behind
             create=not read_only,
             read_only=read_only,
         )

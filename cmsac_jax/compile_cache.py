@@ -8,7 +8,7 @@ longer than JAX's `jax_persistent_cache_min_compile_time_secs` (1 s) are stored.
 
 Where it lives:
   JAX_COMPILATION_CACHE_DIR   set: JAX's own setting, used as it is
-  CMSAC_COMPILE_CACHE         a folder, or `off` to compile everything afresh
+  CMSAC_COMPILE_CACHE         a folder, or `off` to compile everything afresh (empty: the default)
   default                     $XDG_CACHE_HOME/cmsac-jax/jax (~/.cache/cmsac-jax/jax)
 """
 
@@ -29,14 +29,16 @@ def default_dir() -> str:
 def enable() -> str | None:
     """Points JAX's persistent compilation cache at its folder; returns the folder (None: off).
 
-    Call before anything is compiled. A folder that cannot be created is reported on stderr and
-    the process compiles without a cache; it is never an error."""
+    Call before anything is compiled: JAX decides at its first compilation whether the process
+    uses a cache. A folder that cannot be created is reported on stderr and the process compiles
+    without a cache; it is never an error. The cache is not pruned: delete the folder to reclaim
+    its space."""
     import jax
 
     if os.environ.get("JAX_COMPILATION_CACHE_DIR"):
         return os.environ["JAX_COMPILATION_CACHE_DIR"]  # JAX read it when it was imported
-    folder = os.environ.get(ENV_VAR, default_dir())
-    if folder.strip().lower() in OFF:
+    folder = os.environ.get(ENV_VAR, "").strip() or default_dir()
+    if folder.lower() in OFF:
         return None
     folder = os.path.abspath(os.path.expanduser(folder))
     try:

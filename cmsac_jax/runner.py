@@ -160,7 +160,6 @@ class RunResult:
     runs: list
     summary: dict
     state: Any
-    compile_s: float = 0.0
 
     @property
     def rows(self) -> list:
@@ -229,6 +228,7 @@ def train_runs(
     root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
     run_ckpts = [root_ckpt] if not batched else [
         Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
+    checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts]}.values())
 
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
     if resume:
@@ -322,13 +322,15 @@ def train_runs(
                     root_ckpt.save(env_steps, state, actors, meta)
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
             if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
-                for c in run_ckpts + [root_ckpt]:
+                for c in checkpointers:
                     c.wait()  # the kill comes after every save started so far is on disk
                 os.kill(os.getpid(), signal.SIGKILL)
-    finally:
+    except BaseException:
         bar.close()
-        for c in {id(c): c for c in [root_ckpt, *run_ckpts]}.values():
-            c.close()
+        _close_all(checkpointers, raise_first=False)  # the loop's own error is the one to see
+        raise
+    bar.close()
+    _close_all(checkpointers)
 
     summaries = []
     for r in runs:
@@ -338,7 +340,21 @@ def train_runs(
             json.dump(s, f, indent=2)
         if plot:
             plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
-    return RunResult(out=out, runs=runs, summary=summaries[0], state=state, compile_s=compile_s)
+    return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
+
+
+def _close_all(checkpointers: Sequence[Checkpointer], raise_first: bool = True) -> None:
+    """Closes every checkpointer, each waiting for its save in flight, even if one fails; then
+    re-raises the first failure (a background save that did not complete) if asked."""
+    errors = []
+    for c in checkpointers:
+        try:
+            c.close()
+        except Exception as e:  # orbax re-raises a failed background save here
+            errors.append(e)
+            print(f"error: checkpoint save in {c.directory} failed: {type(e).__name__}: {e}", file=sys.stderr)
+    if errors and raise_first:
+        raise errors[0]
 
 
 def _postfix(row: dict) -> dict:

@@ -1,4 +1,5 @@
-"""Checkpointer saves in the background, after copying the arrays off the device."""
+"""Checkpointer.save no longer needs the device buffers once it returns (its files are written in
+the background)."""
 
 import jax
 import jax.numpy as jnp

@@ -41,9 +41,25 @@ def test_off_compiles_without_a_cache(monkeypatch):
 
 
 def test_jax_own_setting_wins(monkeypatch, tmp_path):
+    """With JAX_COMPILATION_CACHE_DIR set, JAX read it at import; enable() leaves it be."""
+    before = jax.config.jax_compilation_cache_dir
     monkeypatch.setenv("JAX_COMPILATION_CACHE_DIR", str(tmp_path))
-    monkeypatch.setenv(compile_cache.ENV_VAR, "off")
+    monkeypatch.setenv(compile_cache.ENV_VAR, str(tmp_path / "ours"))
     assert compile_cache.enable() == str(tmp_path)
+    assert jax.config.jax_compilation_cache_dir == before
+    assert not (tmp_path / "ours").exists()
+
+
+def test_empty_setting_means_the_default(monkeypatch, tmp_path):
+    _without_jax_setting(monkeypatch)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setenv(compile_cache.ENV_VAR, "  ")
+    before = jax.config.jax_compilation_cache_dir
+    try:
+        assert compile_cache.enable() == os.path.join(str(tmp_path), "cmsac-jax", "jax")
+        assert os.path.isdir(os.path.join(str(tmp_path), "cmsac-jax", "jax"))
+    finally:
+        jax.config.update("jax_compilation_cache_dir", before)
 
 
 def test_unwritable_folder_warns_and_goes_on(monkeypatch, tmp_path, capsys):
