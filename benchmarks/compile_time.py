@@ -33,7 +33,7 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None) -> dict:
         jax.config.update("jax_enable_compilation_cache", False)
     from common import load_config, make_env
     from cmsac_jax import parallel
-    from cmsac_jax.runner import compile_programs
+    from cmsac_jax.runner import compile_programs, loop_programs
     from cmsac_jax.training import Hyperparams, make_trainer
 
     t0 = time.perf_counter()
@@ -42,8 +42,7 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None) -> dict:
     init_args = (jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo))
     abstract, _, init, chunk, evaluate = parallel.compile_loop(parallel.make_mesh(cfg.train), trainer, False,
                                                                init_args)
-    programs = {"chunk": (chunk, (abstract,)), "evaluate": (evaluate, (abstract, jax.random.PRNGKey(1))),
-                "init": (init, init_args)}
+    programs = loop_programs(abstract, init, chunk, evaluate, init_args, jax.random.PRNGKey(1))
     setup_s = time.perf_counter() - t0
     row = {"mode": mode, "setup_s": setup_s, **{f"{name}_s": None for name in programs}}
     if mode == "sequential":

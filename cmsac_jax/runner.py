@@ -130,6 +130,16 @@ class _Progress:
             self._bar.close()
 
 
+def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Any, init_args: tuple | None,
+                  eval_key: Any) -> dict:
+    """The programs the chunk loop calls, as {name: (jitted function, arguments to compile it
+    for)} (`compile_loop`'s functions); init_args None leaves init out (a restored state)."""
+    programs = {"chunk": (run_chunk, (abstract,)), "evaluate": (evaluate, (abstract, eval_key))}
+    if init_args is not None:
+        programs["init"] = (init, init_args)
+    return programs
+
+
 def compile_programs(programs: Mapping[str, tuple[Any, tuple]]) -> tuple[dict, float]:
     """Compiles each jitted function ahead of its first call, for its arguments (arrays or
     ShapeDtypeStructs), all at once: XLA compiles outside the GIL, so the evaluation program and
@@ -253,9 +263,7 @@ def train_runs(
                 f.write(config_lib.dump(r.cfg))
     # Every program the loop calls, compiled at once before it starts (after a restore, whose
     # shape check must refuse a mismatched config before any compilation).
-    programs = {"chunk": (run_chunk, (abstract,)), "evaluate": (evaluate, (abstract, eval_keys(0)))}
-    if state is None:
-        programs["init"] = (init, init_args)
+    programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
     compiled, compile_s = compile_programs(programs)
     run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
     print(f"compiled the training and evaluation programs in {compile_s:.1f} s", file=sys.stderr)
@@ -292,6 +300,7 @@ def train_runs(
     n_chunks = num_chunks(base_cfg)
     bar = _Progress(n_chunks * chunk_steps * len(runs), start_chunk * chunk_steps * len(runs), progress)
     t_start = time.time()
+    finished = False
     try:
         for chunk in range(start_chunk, n_chunks):
             t0 = time.time()
@@ -325,12 +334,10 @@ def train_runs(
                 for c in checkpointers:
                     c.wait()  # the kill comes after every save started so far is on disk
                 os.kill(os.getpid(), signal.SIGKILL)
-    except BaseException:
+        finished = True
+    finally:
         bar.close()
-        _close_all(checkpointers, raise_first=False)  # the loop's own error is the one to see
-        raise
-    bar.close()
-    _close_all(checkpointers)
+        _close_all(checkpointers, raise_first=finished)  # after a loop error, that error is the one to see
 
     summaries = []
     for r in runs:
