@@ -7,7 +7,9 @@
 # cmsac_jax/gpu_graphs.py, against XLA's serial defaults, unrolled into the graph, and with the
 # actor step against the previous critics), "loop" (the real chunk, the evaluation and the env
 # step, graphs on and off), "kernels" (the networks' passes as Pallas kernels,
-# cmsac_jax/fused_mlp.py, in the update and the real chunk) and "tiling" (the exhaustive Triton tiling search; it compiles for
+# cmsac_jax/fused_mlp.py, in the update and the real chunk), "flags" (XLA GPU flags one at a
+# time: programmatic dependent launch, the latency-hiding scheduler, fusion options; and
+# algo.actor_input_grad=own) and "tiling" (the exhaustive Triton tiling search; it compiles for
 # minutes, so set UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
 # CMSAC_GPU_GRAPHS=off or names one of their flags in XLA_FLAGS.
 #   bash benchmarks/levers.sh runs/levers
@@ -89,6 +91,21 @@ if [[ " $groups " == *" loop "* ]]; then  # session 8: the real chunk and evalua
 fi
 if [[ " $groups " == *" tiling "* ]]; then  # compiles for minutes: set UPD_TIMEOUT
   upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
+fi
+if [[ " $groups " == *" flags "* ]]; then  # session 10: XLA's GPU flags one by one, under the default graphs
+  upd default
+  upd pdl XLA_FLAGS=--xla_gpu_enable_pdl=true
+  upd latency_hiding XLA_FLAGS=--xla_gpu_enable_latency_hiding_scheduler=true
+  upd no_dot_merger XLA_FLAGS=--xla_gpu_dot_merger_threshold_mb=0
+  upd triton_multi_output XLA_FLAGS=--xla_gpu_unsupported_enable_triton_multi_output_fusion=true
+  upd block_level_rewriter XLA_FLAGS=--xla_gpu_experimental_enable_fusion_block_level_rewriter=true
+  upd heroless_fusion XLA_FLAGS=--xla_gpu_experimental_enable_triton_heroless_priority_fusion=true
+  upd warp_specialization XLA_FLAGS=--xla_gpu_experimental_enable_triton_warp_specialization=true
+  upd fusion_autotuner XLA_FLAGS=--xla_gpu_experimental_enable_fusion_autotuner=true
+  upd all_triton XLA_FLAGS=--xla_gpu_experimental_all_fusions_with_triton=true
+  # the actor loss's input gradient over agent i's own action columns only (same numbers)
+  upd own_grad algo.actor_input_grad=own
+  upd default_again
 fi
 if [[ " $groups " == *" kernels "* ]]; then  # session 9: each stacked network pass as one Pallas kernel
   upd default
