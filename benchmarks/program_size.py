@@ -58,10 +58,40 @@ def _count(pattern: str, lines: list[str]) -> int:
     return sum(bool(re.search(pattern, line)) for line in lines)
 
 
+# ops that launch no kernel of their own
+_FREE = {"parameter", "get-tuple-element", "tuple", "bitcast", "constant", "after-all", "opt-barrier"}
+
+
+def kernel_depth(lines: list[str]) -> tuple[int, list[str]]:
+    """The longest chain of dependent kernels in one computation's instruction lines (every op
+    but those in _FREE counts one; a nested loop or conditional counts one), and that chain's op
+    names, first to last. With CUDA graphs whose independent kernels run at once, this chain
+    rather than the kernel count bounds an update's time."""
+    depth, pred, ops = {}, {}, {}
+    for line in lines:
+        m = re.match(r"\s*(?:ROOT )?%([\w.\-]+) = .*? ([a-z][a-z\-]*)\((.*?)\)(?:, |$)", line)
+        if not m:
+            continue
+        name, op = m.group(1), m.group(2)
+        preds = [o for o in re.findall(r"%([\w.\-]+)", m.group(3)) if o in depth]
+        best = max(preds, key=depth.get, default=None)
+        depth[name] = (depth[best] if best else 0) + (op not in _FREE)
+        pred[name], ops[name] = best, op
+    if not depth:
+        return 0, []
+    chain, name = [], max(depth, key=depth.get)
+    while name:
+        if ops[name] not in _FREE:
+            chain.append(name)
+        name = pred[name]
+    return max(depth.values()), chain[::-1]
+
+
 def count_ops(hlo: str) -> dict:
     """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
     then the same counts inside the update scan's loop body (the while loop with the most dots,
-    what each update runs; its dots counted inside its fusions too)."""
+    what each update runs; its dots counted inside its fusions too), with the depth of its
+    longest chain of dependent kernels (`kernel_depth`)."""
     out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
     comps = _computations(hlo)
     bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
@@ -72,6 +102,9 @@ def count_ops(hlo: str) -> dict:
         out["scan_dots"] = dots(body)
         out["scan_fusions"] = _count(r"\bfusion\(", inside)
         out["scan_custom_calls"] = _count(r"\bcustom-call\(", inside)
+        out["scan_kernels"] = sum(1 for line in comps[body] if re.match(r"\s*(?:ROOT )?%\S+ = ", line)
+                                  and not re.search(r"= .*? (?:%s)\(" % "|".join(_FREE), line))
+        out["scan_depth"], out["scan_chain"] = kernel_depth(comps[body])
     return out
 
 
@@ -84,7 +117,20 @@ def main():
     ap.add_argument("--out", default=None)
     ap.add_argument("--hlo-dir", default=None,
                     help="also write each variant's optimized HLO there, as NAME.hlo.txt.gz")
+    ap.add_argument("--from-hlo", action="append", default=[],
+                    help="count a saved optimized HLO (.hlo.txt or .hlo.txt.gz, e.g. one that --hlo-dir wrote on a GPU) "
+                         "instead of compiling; repeatable; prints the loop body's longest kernel chain")
     args = ap.parse_args()
+    if args.from_hlo:
+        rows = []
+        for path in args.from_hlo:
+            with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
+                counts = count_ops(f.read())
+            chain = counts.pop("scan_chain", [])
+            print(f"{path}: longest kernel chain of the loop body ({len(chain)}):\n  " + "\n  ".join(chain))
+            rows.append({"hlo": os.path.basename(path), **counts})
+        report("ops in saved optimized HLO", rows, args.out)
+        return
     from cmsac_jax.training import Hyperparams, make_trainer
 
     variants = []
@@ -106,7 +152,9 @@ def main():
             os.makedirs(args.hlo_dir, exist_ok=True)
             with gzip.open(os.path.join(args.hlo_dir, f"{name}.hlo.txt.gz"), "wt") as f:
                 f.write(hlo)
-        rows.append({"variant": name, "sets": " ".join(sets) or "-", **count_ops(hlo)})
+        counts = count_ops(hlo)
+        counts.pop("scan_chain", None)
+        rows.append({"variant": name, "sets": " ".join(sets) or "-", **counts})
     report("ops in the compiled program of one iteration's G = 4 updates", rows, args.out)
 
 
