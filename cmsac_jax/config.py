@@ -66,11 +66,6 @@ class AlgoConfig:
     # (every stacked forward and backward pass as one hand-written Pallas kernel, GPU only;
     # the same numbers up to float rounding; docs/performance.md).
     network_kernel: Literal["xla", "pallas"] = "xla"
-    # The actor loss's gradient into the critics' input: "joint" takes it over the whole joint
-    # input (observations and every agent's action) and keeps agent i's columns; "own" takes it
-    # over agent i's own action columns only (one product of act columns per critic instead of
-    # the joint input's). The same numbers up to float rounding; "xla" kernels only.
-    actor_input_grad: Literal["joint", "own"] = "joint"
 
 
 @dataclass(frozen=True)
@@ -321,9 +316,6 @@ def validate(cfg: Config) -> None:
             raise ConfigError(f"{key}: {msg}")
 
     need(len(a.hidden_sizes) >= 1 and all(h > 0 for h in a.hidden_sizes), "algo.hidden_sizes", "must be a non-empty list of positive integers")
-    need(a.actor_input_grad == "joint" or a.network_kernel == "xla",
-         "algo.actor_input_grad", "'own' is written for algo.network_kernel 'xla' (the Pallas kernels take the "
-         "joint input's gradient); --set algo.actor_input_grad=joint or --set algo.network_kernel=xla")
     need(a.network_kernel != "pallas" or _pallas_tileable(a.hidden_sizes),
          "algo.hidden_sizes", f"algo.network_kernel 'pallas' needs powers of two of at least 16 (Triton's tile "
          f"sizes), got {list(a.hidden_sizes)}; choose such sizes or --set algo.network_kernel=xla")

@@ -102,14 +102,12 @@ def actor_loss(
     obs_agents = split_agents(batch.obs, nets.num_agents)  # (A, B, agent_obs)
     actions, log_prob = nets.sample_actions(actor_params, obs_agents, key)  # (A, B, act), (A, B)
     frozen = jax.lax.stop_gradient(actions)
+    own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
+    joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)
+
     agents = jnp.arange(nets.num_agents)
     selected = jax.tree.map(lambda x: x[agents, phase], critic_params)  # leaves (A, 2, ...)
-    if nets.actor_input_grad == "own":
-        q = nets.own_action_twin_q(selected, batch.obs, join_agents(frozen), actions)  # (A, 2, B)
-    else:
-        own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
-        joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)
-        q = nets.per_agent_twin_q(selected, batch.obs, joint)  # (A, 2, B)
+    q = nets.per_agent_twin_q(selected, batch.obs, joint)  # (A, 2, B)
     alpha = jax.lax.stop_gradient(jnp.exp(log_alpha))  # (A,)
     per_agent = jnp.sum((alpha[:, None] * log_prob - jnp.min(q, axis=1)) * _row_weights(batch), axis=-1)  # (A,)
     return jnp.sum(per_agent), {"loss/actor": jnp.mean(per_agent), "log_prob": log_prob}

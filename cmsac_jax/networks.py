@@ -74,9 +74,6 @@ class Networks:
     # "xla": flax layers that XLA compiles; "pallas": each stacked pass as one Pallas kernel
     # (`fused_mlp`, for the GPU; the same numbers up to float rounding)
     kernel: str = "xla"
-    # the actor loss's gradient into the critics' input: "joint" (all of it) or "own" (agent i's
-    # own action columns only; `own_action_twin_q`)
-    actor_input_grad: str = "joint"
 
     @property
     def actor(self) -> MLP:
@@ -146,29 +143,6 @@ class Networks:
             obs = jnp.broadcast_to(obs, action.shape[:-1] + obs.shape[-1:])
             return self._fused_q(twin_params, 2, jnp.concatenate([obs, action], axis=-1), self.num_agents)
         return jax.vmap(self.twin_q, in_axes=(0, None, 0))(twin_params, obs, action)
-
-    def own_action_twin_q(self, twin_params: Params, obs: jax.Array, joint: jax.Array, own: jax.Array) -> jax.Array:
-        """Agent i's twin critics (leaves `(num_agents, 2, ...)`) at the flat obs and joint action
-        `joint` `(B, A*agent_action)`, with agent i's block of `joint` carrying the gradient of
-        `own[i]` `(num_agents, B, agent_action)` (`own` holds the same values as those blocks) ->
-        `(num_agents, 2, B)`.
-
-        The values are `per_agent_twin_q`'s on that joint action; its input gradient is taken only
-        for agent i's own columns: the first layer adds `(own - stop_gradient(own)) @ W1_own`,
-        zero in value, whose transpose is one `agent_action`-column product per critic, where
-        the joint input's transpose is a product over all of its columns."""
-        a, act = self.num_agents, self.agent_action_size
-        layers = [(w.reshape(a, 2, *w.shape[1:]), b.reshape(a, 2, 1, b.shape[-1]))
-                  for w, b in fused_mlp.dense_layers(twin_params, 2)]
-        (w1, b1), rest = layers[0], layers[1:]
-        x = jnp.concatenate([obs, joint], axis=-1)  # (B, joint input)
-        w_own = w1[:, :, obs.shape[-1]:].reshape(a, 2, a, act, w1.shape[-1])
-        w_own = w_own[jnp.arange(a), :, jnp.arange(a)]  # (A, 2, act, H): agent i's own rows
-        delta = own - jax.lax.stop_gradient(own)  # zeros that carry own's gradient
-        h = jnp.einsum("bj,atjh->atbh", x, w1) + b1 + jnp.einsum("abk,atkh->atbh", delta, w_own)
-        for w, b in rest:
-            h = jnp.einsum("atbi,atio->atbo", nn.relu(h), w) + b
-        return h[..., 0]
 
     def q_values(self, critic_params: Params, obs: jax.Array, action: jax.Array) -> jax.Array:
         """Every agent's, phase's and twin's critic on the same joint input ->

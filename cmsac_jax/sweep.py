@@ -55,7 +55,6 @@ _WHY_NOT = {
     "algo.violated_choice": _STRUCTURE,
     "algo.matmul_precision": _STRUCTURE,
     "algo.network_kernel": _STRUCTURE,
-    "algo.actor_input_grad": _STRUCTURE,
     "train.update_unroll": _STRUCTURE,
 }
 

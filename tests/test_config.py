@@ -84,10 +84,3 @@ def test_shipped_configs_load(name):
     raw = config_lib.load_raw(os.path.join(ROOT, "configs", name))
     cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
     assert cfg.env.trajectory in envs.TRAINING_TRAJECTORIES, "evaluation-only paths are never trained on"
-
-
-def test_own_input_gradient_is_refused_with_pallas_kernels():
-    with pytest.raises(ConfigError) as e:
-        config_lib.load(None, ["algo.actor_input_grad=own", "algo.network_kernel=pallas"])
-    assert "algo.actor_input_grad" in str(e.value) and "--set algo.actor_input_grad=joint" in str(e.value)
-    assert config_lib.load(None, ["algo.actor_input_grad=own"]).algo.actor_input_grad == "own"

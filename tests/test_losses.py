@@ -1,7 +1,5 @@
 """Losses (Eqs. 1-3, 8, temperature) against hand computations on constant / tiny networks."""
 
-import dataclasses
-
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -13,8 +11,6 @@ from cmsac_jax.replay import Transition
 
 A, P, O, ACT, B = 2, 2, 3, 1, 5
 NETS = Networks(num_agents=A, num_phases=P, agent_obs_size=O, agent_action_size=ACT, hidden_sizes=(4,))
-# the same networks with the actor loss's input gradient over each agent's own action columns only
-OWN = dataclasses.replace(NETS, actor_input_grad="own")
 LAST = "Dense_1"
 
 
@@ -118,12 +114,11 @@ def test_critic_mask_trains_only_selected_phase(batch):
     assert np.all(np.asarray(norms)[np.asarray(mask) == 1] > 0)
 
 
-@pytest.mark.parametrize("nets", [NETS, OWN], ids=["joint", "own"])
-def test_actor_loss_uses_selected_phase_min_twin(batch, nets):
+def test_actor_loss_uses_selected_phase_min_twin(batch):
     q_vals = np.array([[[1.0, 2.0], [7.0, 5.0]], [[3.0, 3.5], [0.0, 0.2]]])
     phase = jnp.array([1, 0])
     key = jax.random.PRNGKey(6)
-    loss, _ = losses.actor_loss(constant_actor(MEAN, RAW), nets, constant_critic(q_vals), LOG_ALPHA, batch, phase, key)
+    loss, _ = losses.actor_loss(constant_actor(MEAN, RAW), NETS, constant_critic(q_vals), LOG_ALPHA, batch, phase, key)
     logp = reference_log_prob(key)
     alpha, valid = np.exp(np.asarray(LOG_ALPHA)), np.asarray(batch.valid)
     expected = sum(
@@ -144,40 +139,19 @@ def _critic_reading_action_of(agent_of):
     return params
 
 
-@pytest.mark.parametrize("nets", [NETS, OWN], ids=["joint", "own"])
-def test_actor_is_trained_only_through_its_own_action(batch, nets):
+def test_actor_is_trained_only_through_its_own_action(batch):
     actor = NETS.init_actor(jax.random.PRNGKey(9))
     no_entropy = jnp.full((A,), -50.0)
     phase = jnp.array([1, 1])
 
     def grad_norms(critic):
-        g, _ = jax.grad(losses.actor_loss, has_aux=True)(actor, nets, critic, no_entropy, batch, phase, jax.random.PRNGKey(0))
+        g, _ = jax.grad(losses.actor_loss, has_aux=True)(actor, NETS, critic, no_entropy, batch, phase, jax.random.PRNGKey(0))
         return np.asarray(sum(jnp.sum(jnp.square(x), axis=tuple(range(1, x.ndim))) for x in jax.tree.leaves(g)))
 
     # Agent i's critic reads only the OTHER agent's action: no actor gets a gradient.
     np.testing.assert_array_equal(grad_norms(_critic_reading_action_of([1, 0])), [0.0, 0.0])
     # Agent i's critic reads its own action: both actors get one.
     assert np.all(grad_norms(_critic_reading_action_of([0, 1])) > 0)
-
-
-def test_own_columns_gradient_equals_the_joint_inputs(batch):
-    """actor_input_grad "own" gives the actor loss, its gradients and its aux of "joint", on
-    random networks (wider than the constant ones, so every column matters)."""
-    nets = dataclasses.replace(NETS, hidden_sizes=(8, 8), agent_action_size=2)
-    act_batch = batch.replace(action=jnp.tile(batch.action, (1, 2)))
-    actor, critic = nets.init_actor(jax.random.PRNGKey(3)), nets.init_critic(jax.random.PRNGKey(4))
-    phase, key = jnp.array([1, 0]), jax.random.PRNGKey(5)
-
-    def run(n):
-        return jax.value_and_grad(losses.actor_loss, has_aux=True)(actor, n, critic, LOG_ALPHA, act_batch, phase, key)
-
-    (loss_j, aux_j), g_j = run(nets)
-    (loss_o, aux_o), g_o = run(dataclasses.replace(nets, actor_input_grad="own"))
-    np.testing.assert_allclose(loss_o, loss_j, rtol=1e-6)
-    np.testing.assert_allclose(aux_o["log_prob"], aux_j["log_prob"], rtol=1e-6)
-    for a, b in zip(jax.tree.leaves(g_o), jax.tree.leaves(g_j)):
-        np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-7)
-    assert sum(float(jnp.sum(jnp.abs(x))) for x in jax.tree.leaves(g_j)) > 0
 
 
 def test_alpha_loss_matches_hand_computation(batch):
