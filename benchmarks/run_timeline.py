@@ -86,7 +86,7 @@ def main():
     timing, every = args.timing, args.checkpoint_every
     if folder and timing is None and os.path.isfile(os.path.join(folder, "timing.json")):
         timing = os.path.join(folder, "timing.json")
-    if folder and every is None:
+    if folder and every is None and os.path.isfile(os.path.join(folder, "config.yaml")):
         with open(os.path.join(folder, "config.yaml")) as f:
             every = yaml.safe_load(f)["train"]["checkpoint_every"]
     process_s, compile_s = None, None

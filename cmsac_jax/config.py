@@ -64,7 +64,8 @@ class AlgoConfig:
     matmul_precision: Literal["default", "bfloat16"] = "default"
     # How the networks' passes are compiled: "xla" (flax layers, XLA's kernels) or "pallas"
     # (every stacked forward and backward pass as one hand-written Pallas kernel, GPU only;
-    # the same numbers up to float rounding; docs/performance.md).
+    # the same numbers up to float rounding; 0.33x the updates/s of "xla" on an H100 at its
+    # fastest shape; docs/performance.md).
     network_kernel: Literal["xla", "pallas"] = "xla"
 
 
