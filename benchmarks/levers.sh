@@ -9,8 +9,9 @@
 # step, graphs on and off), "kernels" (the networks' passes as Pallas kernels,
 # cmsac_jax/fused_mlp.py, in the update and the real chunk), "flags" (XLA GPU flags one at a
 # time: programmatic dependent launch, the latency-hiding scheduler, fusion options; session
-# 10: none alone beyond the machine's noise, four together 1.04x) and "tiling" (the
-# exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
+# 10: the dot merger alone mixed, the others within the machine's noise, four together 1.04x)
+# and "tiling" (the exhaustive Triton tiling search; it compiles for minutes, so set
+# UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
 # CMSAC_GPU_GRAPHS=off or names one of their flags in XLA_FLAGS.
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
@@ -103,8 +104,9 @@ if [[ " $groups " == *" flags "* ]]; then  # session 10: XLA's GPU flags one by 
   upd warp_specialization XLA_FLAGS=--xla_gpu_experimental_enable_triton_warp_specialization=true
   upd fusion_autotuner XLA_FLAGS=--xla_gpu_experimental_enable_fusion_autotuner=true
   upd all_triton XLA_FLAGS=--xla_gpu_experimental_all_fusions_with_triton=true
-  # the four that measured above 1.0 alone, together: 1.04x in session 10, where its three rows
-  # also had the since-removed algo.actor_input_grad=own (1.006x alone); not the default
+  # the four that measured 1.01 or more alone, together: 1.04x in session 10, where its three
+  # rows also had the since-removed algo.actor_input_grad=own (1.02x and 1.00x alone in two
+  # calls); not the default
   upd four_together XLA_FLAGS="--xla_gpu_dot_merger_threshold_mb=0 --xla_gpu_unsupported_enable_triton_multi_output_fusion=true --xla_gpu_experimental_enable_fusion_autotuner=true --xla_gpu_experimental_enable_triton_warp_specialization=true"
   upd default_again
 fi

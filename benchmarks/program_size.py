@@ -62,14 +62,15 @@ def _count(pattern: str, lines: list[str]) -> int:
 _FREE = {"parameter", "get-tuple-element", "tuple", "bitcast", "constant", "after-all", "opt-barrier"}
 
 
-def kernel_depth(lines: list[str]) -> tuple[int, list[str]]:
-    """The longest chain of dependent kernels in one computation's instruction lines (every op
-    but those in _FREE counts one; a nested loop or conditional counts one), and that chain's op
-    names, first to last. With CUDA graphs whose independent kernels run at once, this chain
-    rather than the kernel count bounds an update's time."""
+def kernel_chain(lines: list[str]) -> tuple[int, int, list[str]]:
+    """One computation's instruction lines -> its kernels (every op but those in _FREE counts
+    one; a nested loop, conditional or call counts one), the length of its longest chain of
+    kernels that each wait for the one before, and one such chain's op names, first to last
+    (where several chains are as long, the first found). With CUDA graphs whose independent
+    kernels may run at once, the chain rather than the kernel count bounds an update's time."""
     depth, pred, ops = {}, {}, {}
     for line in lines:
-        m = re.match(r"\s*(?:ROOT )?%([\w.\-]+) = .*? ([a-z][a-z\-]*)\((.*?)\)(?:, |$)", line)
+        m = re.match(r"\s*(?:ROOT )?%([\w.\-]+) = .*? ([a-z][a-z0-9\-]*)\((.*?)\)(?:, |$)", line)
         if not m:
             continue
         name, op = m.group(1), m.group(2)
@@ -78,20 +79,20 @@ def kernel_depth(lines: list[str]) -> tuple[int, list[str]]:
         depth[name] = (depth[best] if best else 0) + (op not in _FREE)
         pred[name], ops[name] = best, op
     if not depth:
-        return 0, []
+        return 0, 0, []
     chain, name = [], max(depth, key=depth.get)
     while name:
         if ops[name] not in _FREE:
             chain.append(name)
         name = pred[name]
-    return max(depth.values()), chain[::-1]
+    return sum(op not in _FREE for op in ops.values()), max(depth.values()), chain[::-1]
 
 
 def count_ops(hlo: str) -> dict:
     """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
     then the same counts inside the update scan's loop body (the while loop with the most dots,
     what each update runs; its dots counted inside its fusions too), with the depth of its
-    longest chain of dependent kernels (`kernel_depth`)."""
+    longest chain of dependent kernels (`kernel_chain`)."""
     out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
     comps = _computations(hlo)
     bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
@@ -102,9 +103,7 @@ def count_ops(hlo: str) -> dict:
         out["scan_dots"] = dots(body)
         out["scan_fusions"] = _count(r"\bfusion\(", inside)
         out["scan_custom_calls"] = _count(r"\bcustom-call\(", inside)
-        out["scan_kernels"] = sum(1 for line in comps[body] if re.match(r"\s*(?:ROOT )?%\S+ = ", line)
-                                  and not re.search(r"= .*? (?:%s)\(" % "|".join(_FREE), line))
-        out["scan_depth"], out["scan_chain"] = kernel_depth(comps[body])
+        out["scan_kernels"], out["scan_depth"], out["scan_chain"] = kernel_chain(comps[body])
     return out
 
 
@@ -129,7 +128,8 @@ def main():
             chain = counts.pop("scan_chain", [])
             print(f"{path}: longest kernel chain of the loop body ({len(chain)}):\n  " + "\n  ".join(chain))
             rows.append({"hlo": os.path.basename(path), **counts})
-        report("ops in saved optimized HLO", rows, args.out)
+        report("ops in saved optimized HLO (the machine named is the one that counted, not the HLO's)", rows,
+               args.out)
         return
     from cmsac_jax.training import Hyperparams, make_trainer
 

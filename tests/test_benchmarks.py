@@ -26,10 +26,14 @@ BODY = """\
   ROOT %t = (s32[], f32[4]{0}) tuple(%j, %d)"""
 
 
-def test_kernel_depth_follows_the_longest_dependent_chain():
-    depth, chain = program_size.kernel_depth(BODY.splitlines())
-    # a -> c -> d waits on each other; b and the counter's add run beside them
-    assert (depth, chain) == (3, ["a", "c", "d"])
+def test_kernel_chain_follows_the_longest_dependent_chain():
+    kernels, depth, chain = program_size.kernel_chain(BODY.splitlines())
+    # a -> c -> d wait on each other; b and the counter's add may run beside them
+    assert (kernels, depth, chain) == (5, 3, ["a", "c", "d"])
+    # an op whose name has digits is a kernel of the chain too; metadata naming a free op is not read as one
+    more = BODY.replace("fusion(%c, %b), kind=kLoop, calls=%fd", "atan2(%c, %b)").replace(
+        'metadata={op_name="jit(f)/mul"}', 'metadata={op_name="jit(f)/tuple(x)"}')
+    assert program_size.kernel_chain(more.splitlines()) == (5, 3, ["a", "c", "d"])
 
 
 def test_count_ops_reports_the_loop_bodys_kernels_and_depth():
