@@ -28,16 +28,6 @@ PASSES = {  # name: (networks, input groups, rows, layer widths, what is differe
 }
 
 
-def xla_mlp(layers, x):
-    """The flax layers' arithmetic: per-network products, bias, relu."""
-    h = jnp.repeat(x, layers[0][0].shape[0] // x.shape[0], axis=0)
-    for i, (w, b) in enumerate(layers):
-        h = jnp.einsum("sbi,sio->sbo", h, w) + b[:, None]
-        if i < len(layers) - 1:
-            h = jax.nn.relu(h)
-    return h
-
-
 def make_body(fn, wrt):
     def body(carry):
         layers, x = carry
@@ -81,7 +71,7 @@ def main():
         for label, tuning in variants:
             if tuning is not None:
                 fused_mlp.TUNING.update(tuning)
-            fn = xla_mlp if tuning is None else fused_mlp.stacked_mlp
+            fn = fused_mlp.plain_mlp if tuning is None else fused_mlp.stacked_mlp
             try:
                 first, best, _ = timed(scan_repeats(make_body(fn, wrt), args.repeats), (layers, x))
             except Exception as e:  # a kernel shape Triton cannot compile: report it, go on

@@ -94,20 +94,24 @@ if [[ " $groups " == *" tiling "* ]]; then  # compiles for minutes: set UPD_TIME
   upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
 fi
 if [[ " $groups " == *" flags "* ]]; then  # session 10: XLA's GPU flags one by one, under the default graphs
+  merger=--xla_gpu_dot_merger_threshold_mb=0
+  multi_output=--xla_gpu_unsupported_enable_triton_multi_output_fusion=true
+  warps=--xla_gpu_experimental_enable_triton_warp_specialization=true
+  autotuner=--xla_gpu_experimental_enable_fusion_autotuner=true
   upd default
   upd pdl XLA_FLAGS=--xla_gpu_enable_pdl=true
   upd latency_hiding XLA_FLAGS=--xla_gpu_enable_latency_hiding_scheduler=true
-  upd no_dot_merger XLA_FLAGS=--xla_gpu_dot_merger_threshold_mb=0
-  upd triton_multi_output XLA_FLAGS=--xla_gpu_unsupported_enable_triton_multi_output_fusion=true
+  upd no_dot_merger XLA_FLAGS=$merger
+  upd triton_multi_output XLA_FLAGS=$multi_output
   upd block_level_rewriter XLA_FLAGS=--xla_gpu_experimental_enable_fusion_block_level_rewriter=true
   upd heroless_fusion XLA_FLAGS=--xla_gpu_experimental_enable_triton_heroless_priority_fusion=true
-  upd warp_specialization XLA_FLAGS=--xla_gpu_experimental_enable_triton_warp_specialization=true
-  upd fusion_autotuner XLA_FLAGS=--xla_gpu_experimental_enable_fusion_autotuner=true
+  upd warp_specialization XLA_FLAGS=$warps
+  upd fusion_autotuner XLA_FLAGS=$autotuner
   upd all_triton XLA_FLAGS=--xla_gpu_experimental_all_fusions_with_triton=true
   # the four that measured 1.01 or more alone, together: 1.04x in session 10, where its three
   # rows also had the since-removed algo.actor_input_grad=own (1.02x and 1.00x alone in two
   # calls); not the default
-  upd four_together XLA_FLAGS="--xla_gpu_dot_merger_threshold_mb=0 --xla_gpu_unsupported_enable_triton_multi_output_fusion=true --xla_gpu_experimental_enable_fusion_autotuner=true --xla_gpu_experimental_enable_triton_warp_specialization=true"
+  upd four_together XLA_FLAGS="$merger $multi_output $autotuner $warps"
   upd default_again
 fi
 if [[ " $groups " == *" kernels "* ]]; then  # session 9: each stacked network pass as one Pallas kernel

@@ -18,8 +18,6 @@ import re
 
 import jax
 
-from common import load_config, make_env, report
-
 
 def _computations(hlo: str) -> dict[str, list[str]]:
     """Optimized HLO text -> {computation name: its instruction lines}."""
@@ -120,6 +118,10 @@ def main():
                     help="count a saved optimized HLO (.hlo.txt or .hlo.txt.gz, e.g. one that --hlo-dir wrote on a GPU) "
                          "instead of compiling; repeatable; prints the loop body's longest kernel chain")
     args = ap.parse_args()
+    # imported here, not at the top: `common` sets the GPU graphs' XLA_FLAGS, which a module that
+    # only counts HLO (as the tests import it) must leave alone
+    from common import load_config, make_env, report
+
     if args.from_hlo:
         rows = []
         for path in args.from_hlo:

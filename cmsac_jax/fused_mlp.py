@@ -192,10 +192,15 @@ def _interpret() -> bool:
     return jax.default_backend() == "cpu"
 
 
-def _compiler_params():
-    from jax.experimental.pallas import triton as pl_triton
+def _call(kernel, name: str, grid, in_specs, out_specs, out_shape):
+    """pl.pallas_call with TUNING's warps and stages on a GPU, in the interpreter on a CPU."""
+    params = None
+    if not _interpret():
+        from jax.experimental.pallas import triton as pl_triton
 
-    return pl_triton.CompilerParams(num_warps=TUNING["num_warps"], num_stages=TUNING["num_stages"])
+        params = pl_triton.CompilerParams(num_warps=TUNING["num_warps"], num_stages=TUNING["num_stages"])
+    return pl.pallas_call(kernel, out_shape=out_shape, grid=grid, in_specs=in_specs, out_specs=out_specs,
+                          interpret=_interpret(), compiler_params=params, name=name)
 
 
 def _forward(ws, bs, x, tile: int, save: bool):
@@ -205,16 +210,12 @@ def _forward(ws, bs, x, tile: int, save: bool):
     hidden = [w.shape[-1] for w in ws[:-1]] if save or TUNING["full_k"] else []
     out_shape = [jax.ShapeDtypeStruct((num_stack, rows, ws[-1].shape[-1]), x.dtype)]
     out_shape += [jax.ShapeDtypeStruct((num_stack, rows, h), x.dtype) for h in hidden]
-    outs = pl.pallas_call(
-        functools.partial(_forward_kernel, num_layers=num_layers, save=save),
-        out_shape=out_shape,
-        grid=grid,
+    outs = _call(
+        functools.partial(_forward_kernel, num_layers=num_layers, save=save), "stacked_mlp_forward", grid,
         in_specs=[_rows_spec(tile, x.shape[-1], num_stack // num_groups)]
         + [_weight_spec(p.shape[1:]) for p in ws + bs],
         out_specs=[_rows_spec(tile, d) for d in [ws[-1].shape[-1], *hidden]],
-        interpret=_interpret(),
-        compiler_params=None if _interpret() else _compiler_params(),
-        name="stacked_mlp_forward",
+        out_shape=out_shape,
     )(x, *ws, *bs)
     return outs[0], outs[1:]
 
@@ -225,16 +226,12 @@ def _backward(ws, hiddens, g, tile: int):
     d_in = ws[0].shape[1]
     out_shape = [jax.ShapeDtypeStruct((num_stack, rows, d_in), g.dtype)]
     out_shape += [jax.ShapeDtypeStruct(h.shape, g.dtype) for h in hiddens]
-    outs = pl.pallas_call(
-        functools.partial(_backward_kernel, num_layers=num_layers),
-        out_shape=out_shape,
-        grid=(num_stack, rows // tile),
+    outs = _call(
+        functools.partial(_backward_kernel, num_layers=num_layers), "stacked_mlp_backward", (num_stack, rows // tile),
         in_specs=[_rows_spec(tile, g.shape[-1])] + [_weight_spec(w.shape[1:]) for w in ws]
         + [_rows_spec(tile, h.shape[-1]) for h in hiddens],
         out_specs=[_rows_spec(tile, d) for d in [d_in, *(h.shape[-1] for h in hiddens)]],
-        interpret=_interpret(),
-        compiler_params=None if _interpret() else _compiler_params(),
-        name="stacked_mlp_backward",
+        out_shape=out_shape,
     )(g, *ws, *hiddens)
     return outs[0], outs[1:]
 
@@ -295,6 +292,17 @@ def stacked_mlp(layers, x: jax.Array) -> jax.Array:
     bs = bs[:-1] + [jnp.pad(bs[-1], ((0, 0), (0, d_out_pad - d_out)))]
     y = _stacked(ws, bs, x, tile)
     return y[:, :rows, :d_out]
+
+
+def plain_mlp(layers, x: jax.Array, precision=None) -> jax.Array:
+    """What `stacked_mlp` computes, as plain products, bias and relu that XLA compiles (the
+    reference of the tests and the benchmark's XLA side)."""
+    h = jnp.repeat(x, layers[0][0].shape[0] // x.shape[0], axis=0)
+    for i, (w, b) in enumerate(layers):
+        h = jnp.einsum("sbi,sio->sbo", h, w, precision=precision) + b[:, None]
+        if i < len(layers) - 1:
+            h = jax.nn.relu(h)
+    return h
 
 
 def dense_layers(params, stack_ndim: int):

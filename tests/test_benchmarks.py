@@ -4,14 +4,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "benchmarks"))
-_flags = os.environ.get("XLA_FLAGS")
-import program_size  # noqa: E402  (its `common` import sets the GPU graphs' XLA_FLAGS for the benchmarks)
-
-# the other tests, and the processes they start, keep the environment that they were given
-if _flags is None:
-    os.environ.pop("XLA_FLAGS", None)
-else:
-    os.environ["XLA_FLAGS"] = _flags
+import program_size  # noqa: E402
 
 BODY = """\
   %p = (s32[], f32[4]{0}) parameter(0)

@@ -16,13 +16,7 @@ RTOL = 2e-2 if GPU else 1e-5  # TF32 on a GPU (10-bit mantissa products), exact 
 
 
 def reference(layers, x):
-    num_stack, num_groups = layers[0][0].shape[0], x.shape[0]
-    h = jnp.repeat(x, num_stack // num_groups, axis=0)
-    for i, (w, b) in enumerate(layers):
-        h = jnp.einsum("sbi,sio->sbo", h, w, precision="highest") + b[:, None]
-        if i < len(layers) - 1:
-            h = jax.nn.relu(h)
-    return h
+    return fused_mlp.plain_mlp(layers, x, precision="highest")
 
 
 def random_layers(key, num_stack, sizes):
