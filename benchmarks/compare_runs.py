@@ -7,11 +7,19 @@ lift and target rewards and J_lift against env steps.
 
   python benchmarks/compare_runs.py "before=docs/bench/h100-2026-12-14/paper_run_before_metrics.jsonl" \
       "after=docs/bench/h100-2026-12-14/paper_run_after_metrics.jsonl" --plot docs/img/paper_h100_before_after.png
+
+A NAME may stand for a group of runs, such as a sweep's seeds: its PATH is a comma-separated list
+or a glob (quoted, so that Python expands it). A group prints each run's summary and the mean and
+standard deviation over its runs; its plot is the mean over its runs, in a band from their lowest
+to their highest value at each evaluation.
+
+  python benchmarks/compare_runs.py "C-MSAC=runs/seeds/run-00[0-3]" "MSAC=runs/seeds/run-00[4-7]" --plot curves.png
 """
 
 from __future__ import annotations
 
 import argparse
+import glob
 import json
 import os
 
@@ -25,6 +33,20 @@ def read(path: str) -> list[dict]:
         path = os.path.join(path, "metrics.jsonl")
     with open(path) as f:
         return [json.loads(line) for line in f if line.strip()]
+
+
+def expand(spec: str) -> list[str]:
+    """A PATH argument (comma-separated, each a path or a glob) -> the run paths it names, in order."""
+    paths = []
+    for part in spec.split(","):
+        matches = sorted(glob.glob(part)) if glob.has_magic(part) else [part]
+        if not matches:
+            raise SystemExit(f"{part!r} matches no run folder or metrics file")
+        paths += matches
+    for path in paths:
+        if not os.path.exists(path):
+            raise SystemExit(f"{path!r}: no such run folder or metrics file")
+    return paths
 
 
 def evaluations(rows: list[dict]) -> list[dict]:
@@ -45,7 +67,26 @@ def summary(rows: list[dict], last: int, after_steps: float) -> dict:
     return out
 
 
-def plot(runs: dict[str, list[dict]], path: str, title: str) -> None:
+def group_summary(members: list[dict]) -> dict:
+    """Mean and standard deviation over a group's per-run summaries; how many runs reached d."""
+    reached = [m["J_lift_reaches_d_at"] for m in members if m["J_lift_reaches_d_at"] is not None]
+    out = {"runs": len(members), "runs_reaching_d": len(reached),
+           "J_lift_reaches_d_at_mean": float(np.mean(reached)) if reached else None}
+    for k in members[0]:
+        values = [m[k] for m in members if m[k] is not None]
+        if k != "J_lift_reaches_d_at" and values:
+            out[f"{k} mean"], out[f"{k} std"] = float(np.mean(values)), float(np.std(values))
+    return out
+
+
+def _curve(group: list[list[dict]], x_of, y_of) -> tuple[np.ndarray, np.ndarray]:
+    """The x values that every run of a group has, and the runs' y values there, (runs, points)."""
+    per_run = [{x_of(r): y_of(r) for r in rows} for rows in group]
+    xs = sorted(set.intersection(*(set(d) for d in per_run)))
+    return np.asarray(xs), np.asarray([[d[x] for x in xs] for d in per_run])
+
+
+def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -53,14 +94,18 @@ def plot(runs: dict[str, list[dict]], path: str, title: str) -> None:
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
     threshold = None
-    for name, rows in runs.items():
-        ev = evaluations(rows)
-        x = [r["eval/env_steps"] / 1e6 for r in ev]
-        axes[0].plot(x, [r["eval/lift_reward"] for r in ev], label=name)
-        axes[1].plot(x, [r["eval/target_reward"] for r in ev], label=name)
-        j = [r for r in rows if r.get("J/phase0") is not None and r["env_steps"] > 0]
-        axes[2].plot([r["env_steps"] / 1e6 for r in j], [r["J/phase0"] for r in j], label=name)
-        threshold = rows[-1].get("threshold/phase0", threshold)
+    for name, group in runs.items():
+        evals = [evaluations(rows) for rows in group]
+        js = [[r for r in rows if r.get("J/phase0") is not None and r["env_steps"] > 0] for rows in group]
+        panels = [(axes[0], evals, "eval/env_steps", "eval/lift_reward"),
+                  (axes[1], evals, "eval/env_steps", "eval/target_reward"), (axes[2], js, "env_steps", "J/phase0")]
+        label = name if len(group) == 1 else f"{name} ({len(group)} runs)"
+        for ax, rows, xk, yk in panels:
+            x, y = _curve(rows, lambda r: r[xk], lambda r: r[yk])
+            line, = ax.plot(x / 1e6, y.mean(axis=0), label=label)
+            if len(group) > 1:
+                ax.fill_between(x / 1e6, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
+        threshold = group[0][-1].get("threshold/phase0", threshold)
     if threshold is not None:
         axes[2].axhline(threshold, color="k", ls="--", lw=1, label="d (r0 threshold)")
     for ax, t in zip(axes, ["eval lift reward (normalized)", "eval target reward (normalized)", "J_lift estimate"]):
@@ -81,14 +126,21 @@ def main():
     ap.add_argument("--plot", default=None)
     ap.add_argument("--title", default="learning curves, same config and seed")
     args = ap.parse_args()
-    runs = {}
+    paths = {}
     for item in args.runs:
-        name, sep, path = item.partition("=")
+        name, sep, spec = item.partition("=")
         if not sep:
-            raise SystemExit(f"{item!r}: expected NAME=PATH")
-        runs[name] = read(path)
-    for name, rows in runs.items():
-        print(name, json.dumps(summary(rows, args.last, args.after_steps), indent=2))
+            raise SystemExit(f"{item!r}: expected NAME=PATH (or NAME=PATH,PATH,... or NAME='GLOB' for a group)")
+        paths[name] = expand(spec)
+    runs = {name: [read(p) for p in group] for name, group in paths.items()}
+    for name, group in runs.items():
+        members = [summary(rows, args.last, args.after_steps) for rows in group]
+        if len(group) == 1:
+            print(name, json.dumps(members[0], indent=2))
+            continue
+        for path, m in zip(paths[name], members):
+            print(f"{name}: {path}", json.dumps(m))
+        print(f"{name} ({len(group)} runs)", json.dumps(group_summary(members), indent=2))
     if args.plot:
         plot(runs, args.plot, args.title)
 

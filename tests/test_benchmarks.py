@@ -1,9 +1,14 @@
-"""The benchmark scripts' own logic that needs no timing: the kernel chain counted in HLO text."""
+"""The benchmark scripts' own logic that needs no timing: the kernel chain counted in HLO text, and
+compare_runs' groups of runs (a sweep's seeds)."""
 
+import json
 import os
 import sys
 
+import pytest
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "benchmarks"))
+import compare_runs  # noqa: E402
 import program_size  # noqa: E402
 
 BODY = """\
@@ -37,3 +42,36 @@ def test_count_ops_reports_the_loop_bodys_kernels_and_depth():
     counts = program_size.count_ops(hlo)
     assert counts["scan_fusions"] == 4 and counts["scan_kernels"] == 5  # 4 fusions and the add
     assert counts["scan_depth"] == 3 and counts["scan_dots"] == 1
+
+
+def _metrics(path, target, lift_crosses_at):
+    """A run's metrics.jsonl: J_lift crosses d = 89.4 at `lift_crosses_at`; eval target reward `target`."""
+    rows = []
+    for i, step in enumerate(range(1_000_000, 8_000_001, 1_000_000)):
+        rows.append({"env_steps": step, "J/phase0": 95.0 if step >= lift_crosses_at else 50.0,
+                     "threshold/phase0": 89.4, "phase_fraction/phase1": 0.5, "eval/env_steps": step,
+                     "eval/target_reward": target + 0.01 * i, "eval/lift_reward": 0.9, "eval/on_target_ratio": 0.5,
+                     "eval/episode_length": 500.0})
+    os.makedirs(path)
+    with open(os.path.join(path, "metrics.jsonl"), "w") as f:
+        f.write("\n".join(json.dumps(r) for r in rows) + "\n")
+
+
+def test_compare_runs_groups_a_sweeps_runs(tmp_path):
+    for i, (target, cross) in enumerate([(0.5, 3_000_000), (0.7, 5_000_000), (0.6, 9_000_000)]):
+        _metrics(str(tmp_path / f"run-00{i}"), target, cross)
+    paths = compare_runs.expand(str(tmp_path / "run-00[0-2]"))
+    assert [os.path.basename(p) for p in paths] == ["run-000", "run-001", "run-002"]
+    assert compare_runs.expand(f"{paths[2]},{paths[0]}") == [paths[2], paths[0]]
+    members = [compare_runs.summary(compare_runs.read(p), last=2, after_steps=4e6) for p in paths]
+    group = compare_runs.group_summary(members)
+    # eight evaluations; the last two have target + 0.06 and + 0.07: their means 0.565, 0.765, 0.665
+    assert group["last2_mean/eval/target_reward mean"] == pytest.approx(0.665)
+    assert group["last2_mean/eval/target_reward std"] == pytest.approx(0.0816497, rel=1e-4)
+    # the third run never reaches d: it is counted out of the mean step, not as a zero
+    assert group["runs"] == 3 and group["runs_reaching_d"] == 2
+    assert group["J_lift_reaches_d_at_mean"] == 4_000_000
+    with pytest.raises(SystemExit, match="matches no run"):
+        compare_runs.expand(str(tmp_path / "run-9*"))
+    with pytest.raises(SystemExit, match="no such run"):
+        compare_runs.expand(str(tmp_path / "run-007"))
