@@ -13,11 +13,11 @@ sweep() {  # sweep NAME CONFIG TIMEOUT: 4 seeds in one program; the folder minus
   python3 -c "import sys; print('process_s', round(float(sys.argv[2]) - float(sys.argv[1]), 1))" $s $(date +%s.%N) | tee -a $OUT/r/$1.log
   rm -rf /tmp/$1/checkpoints; tar czf $OUT/$1.tgz -C /tmp $1
 }
-sweep sw_cmsac $p 320
-sweep sw_msac configs/paper_ellipse_msac.yaml $(( 575 - $(el) ))
-if [ $(el) -lt 500 ]; then
+sweep sw_cmsac $p 300
+sweep sw_msac configs/paper_ellipse_msac.yaml $(( 545 - $(el) ))
+if [ $(el) -lt 480 ]; then
   echo "== HLO at $(el) s"
-  timeout $(( 580 - $(el) )) python3 benchmarks/program_size.py --config $p --hlo-dir $OUT/r/hlo --out $OUT/r/program_size.json 2>&1 | grep -v "import warp" | tail -3
+  timeout $(( 550 - $(el) )) python3 benchmarks/program_size.py --config $p --hlo-dir $OUT/r/hlo --out $OUT/r/program_size.json 2>&1 | grep -v "import warp" | tail -3
   python3 benchmarks/program_size.py --from-hlo $OUT/r/hlo/default.hlo.txt.gz --out $OUT/r/chain.json 2>&1 | grep -v "import warp" | tail -45 > $OUT/r/chain.txt
 fi
 tar czf $OUT/r.tgz -C $OUT r
