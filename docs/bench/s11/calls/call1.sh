@@ -14,7 +14,7 @@ sweep() {  # sweep NAME CONFIG TIMEOUT: 4 seeds in one program; the folder minus
   python3 -c "import sys; print('process_s', round(float(sys.argv[2]) - float(sys.argv[1]), 1))" $s $(date +%s.%N) | tee -a $OUT/r/$1.log
   rm -rf /tmp/$1/checkpoints; tar czf $OUT/$1.tgz -C /tmp $1
 }
-sweep sw_msac configs/paper_ellipse_msac.yaml $(( L / 2 + 20 ))  # MSAC first: it has never run at this scale
+sweep sw_msac configs/paper_ellipse_msac.yaml $(( L >= 400 ? L / 2 + 20 : L - 15 ))  # MSAC first: it has never run at this scale
 sweep sw_cmsac $p $(( L - 15 - $(el) ))
 if [ $(el) -lt $(( L - 80 )) ]; then
   echo "== HLO at $(el) s"
