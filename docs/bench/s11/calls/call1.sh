@@ -15,7 +15,7 @@ sweep() {  # sweep NAME CONFIG TIMEOUT: 4 seeds in one program; the folder minus
   rm -rf /tmp/$1/checkpoints; tar czf $OUT/$1.tgz -C /tmp $1
 }
 sweep sw_msac configs/paper_ellipse_msac.yaml $(( L >= 400 ? L / 2 + 20 : L - 15 ))  # MSAC first: it has never run at this scale
-[ $(( L - 15 - $(el) )) -gt 60 ] && sweep sw_cmsac $p $(( L - 15 - $(el) ))
+[ $(( L - 15 - $(el) )) -gt 200 ] && sweep sw_cmsac $p $(( L - 15 - $(el) ))
 if [ $(el) -lt $(( L - 80 )) ]; then
   echo "== HLO at $(el) s"
   timeout $(( L - 10 - $(el) )) python3 benchmarks/program_size.py --config $p --hlo-dir $OUT/r/hlo --out $OUT/r/program_size.json 2>&1 | grep -v "import warp" | tail -3
