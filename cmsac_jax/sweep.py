@@ -207,12 +207,32 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     entries.sort(key=lambda e: -(e["final"].get(key) if e["final"].get(key) is not None else -np.inf))
     summary = {"num_runs": len(points), "programs": len(groups), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
                "sorted_by": key, "runs": entries}
+    if len(summary["axes"].get("seed", [])) > 1:
+        summary["over_seeds"] = over_seeds(entries, [a for a in summary["axes"] if a != "seed"], key)
     with open(os.path.join(out, "sweep.json"), "w") as f:
         json.dump(summary, f, indent=2)
     with open(os.path.join(out, "sweep.md"), "w") as f:
         f.write(sweep_markdown(summary))
     return RunResult(out=out, runs=runs, summary={"final": entries[0]["final"], "sweep": summary},
                      state=result.state if len(groups) == 1 else None)
+
+
+def over_seeds(entries: list[dict], axes: list[str], key: str) -> list[dict]:
+    """The runs that differ only in their seed, as one group per setting of the other axes: the
+    mean and standard deviation over seeds of every final value, best mean of `key` first."""
+    groups: dict[tuple, list[dict]] = {}
+    for e in entries:
+        groups.setdefault(tuple(e["settings"][a] for a in axes), []).append(e)
+    out = []
+    for values, members in groups.items():
+        finals = {k for e in members for k in e["final"]}
+        stats = {k: [e["final"][k] for e in members if e["final"].get(k) is not None] for k in sorted(finals)}
+        out.append({"settings": dict(zip(axes, values)), "runs": sorted(e["run"] for e in members),
+                    "seeds": sorted(e["settings"]["seed"] for e in members),
+                    "mean": {k: float(np.mean(v)) for k, v in stats.items() if v},
+                    "std": {k: float(np.std(v)) for k, v in stats.items() if v}})
+    out.sort(key=lambda g: -g["mean"].get(key, -np.inf))
+    return out
 
 
 def sweep_markdown(summary: dict) -> str:
@@ -226,4 +246,12 @@ def sweep_markdown(summary: dict) -> str:
         vals = [str(e["settings"][a]) for a in axes]
         nums = [("-" if e["final"].get(c) is None else f"{e['final'][c]:.4g}") for c in cols]
         lines.append(f"| {e['run']} | " + " | ".join(vals) + " | " + " | ".join(nums) + " |")
+    if summary.get("over_seeds"):
+        others = [a for a in axes if a != "seed"]
+        lines += ["", "## Over seeds: mean ± std of the final values, best mean first", "",
+                  "| " + " | ".join(others + ["seeds"] + cols) + " |", "|---" * (len(others) + 1 + len(cols)) + "|"]
+        for g in summary["over_seeds"]:
+            cells = [("-" if c not in g["mean"] else f"{g['mean'][c]:.4g} ± {g['std'][c]:.2g}") for c in cols]
+            seeds = ", ".join(map(str, g["seeds"]))
+            lines.append("| " + " | ".join([str(g["settings"][a]) for a in others] + [seeds] + cells) + " |")
     return "\n".join(lines) + "\n"

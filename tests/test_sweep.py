@@ -9,7 +9,7 @@ import pytest
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
 from cmsac_jax.runner import train_run
-from cmsac_jax.sweep import check_sweep, grid, plan_memory, train_sweep
+from cmsac_jax.sweep import check_sweep, grid, over_seeds, plan_memory, sweep_markdown, train_sweep
 from cmsac_jax.toy import ToyLiftTilt
 from cmsac_jax.training import Hyperparams, make_trainer
 
@@ -81,6 +81,32 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     assert (out / "program-cmsac" / "checkpoints").is_dir() and (out / "program-msac" / "checkpoints").is_dir()
     assert config_lib.load(str(out / "run-002" / "config.yaml")).algo.name == "msac"
     assert "J/phase1" in result.runs[0].rows[-1] and "J/phase1" not in result.runs[2].rows[-1]
+    # one group per algorithm over its two seeds, its mean that of its runs' final values
+    groups = {g["settings"]["algo.name"]: g for g in summary["over_seeds"]}
+    finals = {e["run"]: e["final"] for e in summary["runs"]}
+    assert groups["cmsac"]["runs"] == ["run-000", "run-001"] and groups["msac"]["seeds"] == [0, 1]
+    key = summary["sorted_by"]
+    want = np.mean([finals["run-002"][key], finals["run-003"][key]])
+    assert groups["msac"]["mean"][key] == pytest.approx(want)
+    assert "## Over seeds" in (out / "sweep.md").read_text()
+
+
+def test_over_seeds_groups_runs_that_differ_only_in_their_seed():
+    rows = [("cmsac", 0.1, 0, 0.9), ("cmsac", 0.1, 1, 0.7), ("msac", 0.1, 0, 0.5), ("msac", 0.1, 1, 0.6),
+            ("cmsac", 0.2, 0, 0.95), ("cmsac", 0.2, 1, None)]
+    entries = [{"run": f"run-{i:03d}", "settings": {"algo.name": a, "algo.tau": t, "seed": sd},
+                "final": {} if v is None else {"eval/target_reward": v}} for i, (a, t, sd, v) in enumerate(rows)]
+    groups = over_seeds(entries, ["algo.name", "algo.tau"], "eval/target_reward")
+    assert [(g["settings"]["algo.name"], g["settings"]["algo.tau"]) for g in groups] == [
+        ("cmsac", 0.2), ("cmsac", 0.1), ("msac", 0.1)], "best mean first"
+    # a run without a final value is left out of its group's statistics, not counted as zero
+    assert groups[0]["mean"]["eval/target_reward"] == 0.95 and groups[0]["runs"] == ["run-004", "run-005"]
+    assert groups[1]["mean"]["eval/target_reward"] == pytest.approx(0.8)
+    assert groups[1]["std"]["eval/target_reward"] == pytest.approx(0.1)
+    summary = {"num_runs": 6, "axes": {"algo.name": ["cmsac", "msac"], "algo.tau": [0.1, 0.2], "seed": [0, 1]},
+               "sorted_by": "eval/target_reward", "runs": entries, "over_seeds": groups}
+    table = sweep_markdown(summary).split("## Over seeds")[1]
+    assert "| cmsac | 0.1 | 0, 1 | 0.8 ± 0.1 |" in table
 
 
 @pytest.mark.parametrize("key", ["algo.hidden_sizes", "train.num_envs", "train.updates_per_step",
