@@ -22,6 +22,7 @@ import argparse
 import glob
 import json
 import os
+import sys
 
 import numpy as np
 
@@ -35,17 +36,25 @@ def read(path: str) -> list[dict]:
         return [json.loads(line) for line in f if line.strip()]
 
 
+def _is_run(path: str) -> bool:
+    return path.endswith(".jsonl") and os.path.isfile(path) or os.path.isfile(os.path.join(path, "metrics.jsonl"))
+
+
 def expand(spec: str) -> list[str]:
-    """A PATH argument (comma-separated, each a path or a glob) -> the run paths it names, in order."""
+    """A PATH argument (comma-separated, each a path or a glob) -> the run paths it names, in order,
+    each once. A glob keeps only what is a run (a folder with metrics.jsonl, or a .jsonl file), so
+    that `sweep/*` skips the sweep's own files; a path named outright must be a run."""
     paths = []
     for part in spec.split(","):
-        matches = sorted(glob.glob(part)) if glob.has_magic(part) else [part]
-        if not matches:
-            raise SystemExit(f"{part!r} matches no run folder or metrics file")
-        paths += matches
-    for path in paths:
-        if not os.path.exists(path):
-            raise SystemExit(f"{path!r}: no such run folder or metrics file")
+        if os.path.exists(part) or not glob.has_magic(part):
+            if not _is_run(part):
+                raise SystemExit(f"{part!r}: not a run folder (with metrics.jsonl) or a metrics .jsonl file")
+            matches = [part]
+        else:
+            matches = [m for m in sorted(glob.glob(part)) if _is_run(m)]
+            if not matches:
+                raise SystemExit(f"{part!r} matches no run folder (with metrics.jsonl) or metrics .jsonl file")
+        paths += [m for m in matches if m not in paths]
     return paths
 
 
@@ -68,21 +77,28 @@ def summary(rows: list[dict], last: int, after_steps: float) -> dict:
 
 
 def group_summary(members: list[dict]) -> dict:
-    """Mean and standard deviation over a group's per-run summaries; how many runs reached d."""
+    """Mean and sample standard deviation over a group's per-run summaries; how many runs reached d."""
     reached = [m["J_lift_reaches_d_at"] for m in members if m["J_lift_reaches_d_at"] is not None]
     out = {"runs": len(members), "runs_reaching_d": len(reached),
            "J_lift_reaches_d_at_mean": float(np.mean(reached)) if reached else None}
     for k in members[0]:
         values = [m[k] for m in members if m[k] is not None]
         if k != "J_lift_reaches_d_at" and values:
-            out[f"{k} mean"], out[f"{k} std"] = float(np.mean(values)), float(np.std(values))
+            out[f"{k} mean"] = float(np.mean(values))
+            out[f"{k} std"] = float(np.std(values, ddof=1)) if len(values) > 1 else None  # sample std
     return out
 
 
-def _curve(group: list[list[dict]], x_of, y_of) -> tuple[np.ndarray, np.ndarray]:
-    """The x values that every run of a group has, and the runs' y values there, (runs, points)."""
+def _curve(name: str, group: list[list[dict]], x_of, y_of) -> tuple[np.ndarray, np.ndarray]:
+    """The x values that every run of a group has, and the runs' y values there, (runs, points).
+    Says so when a run has points beyond them (a run cut short shortens its whole group)."""
     per_run = [{x_of(r): y_of(r) for r in rows} for rows in group]
     xs = sorted(set.intersection(*(set(d) for d in per_run)))
+    if not xs:
+        raise SystemExit(f"{name}: its runs share no evaluation step; compare them one by one")
+    if any(len(d) > len(xs) for d in per_run):
+        print(f"warning: {name}: the plot keeps the {len(xs)} steps that all its runs have "
+              f"(its longest run has {max(len(d) for d in per_run)})", file=sys.stderr)
     return np.asarray(xs), np.asarray([[d[x] for x in xs] for d in per_run])
 
 
@@ -101,7 +117,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
                   (axes[1], evals, "eval/env_steps", "eval/target_reward"), (axes[2], js, "env_steps", "J/phase0")]
         label = name if len(group) == 1 else f"{name} ({len(group)} runs)"
         for ax, rows, xk, yk in panels:
-            x, y = _curve(rows, lambda r: r[xk], lambda r: r[yk])
+            x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk])
             line, = ax.plot(x / 1e6, y.mean(axis=0), label=label)
             if len(group) > 1:
                 ax.fill_between(x / 1e6, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
@@ -120,11 +136,12 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("runs", nargs="+", help="NAME=PATH (a run folder or its metrics.jsonl)")
+    ap.add_argument("runs", nargs="+", help="NAME=PATH: a run folder or its metrics.jsonl; for a group of runs, "
+                    "PATH,PATH,... or a quoted glob")
     ap.add_argument("--last", type=int, default=5, help="evaluations averaged at the end")
     ap.add_argument("--after-steps", type=float, default=12e6, help="phase-1 share counted after this step")
     ap.add_argument("--plot", default=None)
-    ap.add_argument("--title", default="learning curves, same config and seed")
+    ap.add_argument("--title", default="learning curves")
     args = ap.parse_args()
     paths = {}
     for item in args.runs:

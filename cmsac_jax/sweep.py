@@ -207,8 +207,9 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     entries.sort(key=lambda e: -(e["final"].get(key) if e["final"].get(key) is not None else -np.inf))
     summary = {"num_runs": len(points), "programs": len(groups), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
                "sorted_by": key, "runs": entries}
-    if len(summary["axes"].get("seed", [])) > 1:
-        summary["over_seeds"] = over_seeds(entries, [a for a in summary["axes"] if a != "seed"], key)
+    seed_axis = find_seed_axis(summary["axes"])
+    if seed_axis is not None and len(summary["axes"][seed_axis]) > 1:
+        summary["over_seeds"] = over_seeds(entries, seed_axis, [a for a in summary["axes"] if a != seed_axis], key)
     with open(os.path.join(out, "sweep.json"), "w") as f:
         json.dump(summary, f, indent=2)
     with open(os.path.join(out, "sweep.md"), "w") as f:
@@ -217,28 +218,42 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
                      state=result.state if len(groups) == 1 else None)
 
 
-def over_seeds(entries: list[dict], axes: list[str], key: str) -> list[dict]:
-    """The runs that differ only in their seed, as one group per setting of the other axes: the
-    mean and standard deviation over seeds of every final value, best mean of `key` first."""
-    groups: dict[tuple, list[dict]] = {}
-    for e in entries:
-        groups.setdefault(tuple(e["settings"][a] for a in axes), []).append(e)
+def find_seed_axis(axes: Mapping[str, Any]) -> str | None:
+    """The sweep axis that sets the seed (`seed` or `train.seed`), or None."""
+    return next((a for a in axes if _canonical(a) == "train.seed"), None)
+
+
+def over_seeds(entries: list[dict], seed_axis: str, axes: list[str], key: str) -> list[dict]:
+    """The runs that differ only in their seed, as one group per setting of the other axes: for
+    every final value, how many seeds have it (`n`), their mean and their sample standard
+    deviation (None below two seeds); best mean of `key` first."""
+    groups: dict[str, list[dict]] = {}
+    for e in entries:  # settings may be lists (msac_weights): the group's key is their JSON
+        groups.setdefault(json.dumps([e["settings"][a] for a in axes]), []).append(e)
     out = []
-    for values, members in groups.items():
-        finals = {k for e in members for k in e["final"]}
-        stats = {k: [e["final"][k] for e in members if e["final"].get(k) is not None] for k in sorted(finals)}
-        out.append({"settings": dict(zip(axes, values)), "runs": sorted(e["run"] for e in members),
-                    "seeds": sorted(e["settings"]["seed"] for e in members),
-                    "mean": {k: float(np.mean(v)) for k, v in stats.items() if v},
-                    "std": {k: float(np.std(v)) for k, v in stats.items() if v}})
+    for members in groups.values():
+        finals = sorted({k for e in members for k in e["final"]})
+        values = {k: [e["final"][k] for e in members if e["final"].get(k) is not None] for k in finals}
+        values = {k: v for k, v in values.items() if v}
+        out.append({"settings": {a: members[0]["settings"][a] for a in axes},
+                    "runs": sorted(e["run"] for e in members),
+                    "seeds": sorted(e["settings"][seed_axis] for e in members),
+                    "n": {k: len(v) for k, v in values.items()},
+                    "mean": {k: float(np.mean(v)) for k, v in values.items()},
+                    "std": {k: float(np.std(v, ddof=1)) if len(v) > 1 else None for k, v in values.items()}})
     out.sort(key=lambda g: -g["mean"].get(key, -np.inf))
     return out
 
 
+# the sweep tables' first columns after the ranking key; eval/env_steps is the same for every run
+_FIRST_COLUMNS = ("eval/lift_reward", "eval/on_target_ratio", "eval/episode_length", "J/phase0", "J/phase1")
+
+
 def sweep_markdown(summary: dict) -> str:
     axes = list(summary["axes"])
-    cols = [summary["sorted_by"]] + sorted(
-        {k for e in summary["runs"] for k in e["final"]} - {summary["sorted_by"]})[:6]
+    present = {k for e in summary["runs"] for k in e["final"]} - {summary["sorted_by"], "eval/env_steps"}
+    cols = [summary["sorted_by"]] + ([k for k in _FIRST_COLUMNS if k in present]
+                                     + sorted(present - set(_FIRST_COLUMNS)))[:6]
     lines = [f"# Sweep: {summary['num_runs']} runs, best first by `{summary['sorted_by']}`", "",
              "| run | " + " | ".join(axes) + " | " + " | ".join(cols) + " |",
              "|---" * (1 + len(axes) + len(cols)) + "|"]
@@ -247,11 +262,19 @@ def sweep_markdown(summary: dict) -> str:
         nums = [("-" if e["final"].get(c) is None else f"{e['final'][c]:.4g}") for c in cols]
         lines.append(f"| {e['run']} | " + " | ".join(vals) + " | " + " | ".join(nums) + " |")
     if summary.get("over_seeds"):
-        others = [a for a in axes if a != "seed"]
-        lines += ["", "## Over seeds: mean ± std of the final values, best mean first", "",
+        groups = summary["over_seeds"]
+        others = list(groups[0]["settings"])
+        lines += ["", "## Over seeds: the final values' mean ± sample std over seeds, best mean first", "",
                   "| " + " | ".join(others + ["seeds"] + cols) + " |", "|---" * (len(others) + 1 + len(cols)) + "|"]
-        for g in summary["over_seeds"]:
-            cells = [("-" if c not in g["mean"] else f"{g['mean'][c]:.4g} ± {g['std'][c]:.2g}") for c in cols]
+        for g in groups:
+            cells = []
+            for c in cols:
+                if c not in g["mean"]:
+                    cells.append("-")
+                elif g["std"][c] is None:  # one seed has it: no spread to give
+                    cells.append(f"{g['mean'][c]:.4g} (1 seed)")
+                else:
+                    cells.append(f"{g['mean'][c]:.4g} ± {g['std'][c]:.2g}")
             seeds = ", ".join(map(str, g["seeds"]))
             lines.append("| " + " | ".join([str(g["settings"][a]) for a in others] + [seeds] + cells) + " |")
     return "\n".join(lines) + "\n"

@@ -60,18 +60,40 @@ def _metrics(path, target, lift_crosses_at):
 def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     for i, (target, cross) in enumerate([(0.5, 3_000_000), (0.7, 5_000_000), (0.6, 9_000_000)]):
         _metrics(str(tmp_path / f"run-00{i}"), target, cross)
-    paths = compare_runs.expand(str(tmp_path / "run-00[0-2]"))
+    # a sweep folder also holds its own files and a program's folder: a glob keeps the runs alone
+    (tmp_path / "sweep.json").write_text("{}")
+    (tmp_path / "program-cmsac").mkdir()
+    paths = compare_runs.expand(str(tmp_path / "*"))
     assert [os.path.basename(p) for p in paths] == ["run-000", "run-001", "run-002"]
-    assert compare_runs.expand(f"{paths[2]},{paths[0]}") == [paths[2], paths[0]]
+    assert compare_runs.expand(f"{paths[2]},{paths[0]},{tmp_path / 'run-00[0-2]'}") == [paths[2], paths[0], paths[1]]
     members = [compare_runs.summary(compare_runs.read(p), last=2, after_steps=4e6) for p in paths]
     group = compare_runs.group_summary(members)
     # eight evaluations; the last two have target + 0.06 and + 0.07: their means 0.565, 0.765, 0.665
     assert group["last2_mean/eval/target_reward mean"] == pytest.approx(0.665)
-    assert group["last2_mean/eval/target_reward std"] == pytest.approx(0.0816497, rel=1e-4)
+    assert group["last2_mean/eval/target_reward std"] == pytest.approx(0.1)  # sample std
     # the third run never reaches d: it is counted out of the mean step, not as a zero
     assert group["runs"] == 3 and group["runs_reaching_d"] == 2
     assert group["J_lift_reaches_d_at_mean"] == 4_000_000
+    assert compare_runs.group_summary(members[:1])["last2_mean/eval/target_reward std"] is None
     with pytest.raises(SystemExit, match="matches no run"):
         compare_runs.expand(str(tmp_path / "run-9*"))
-    with pytest.raises(SystemExit, match="no such run"):
-        compare_runs.expand(str(tmp_path / "run-007"))
+    for not_a_run in ("run-007", "program-cmsac", "sweep.json"):
+        with pytest.raises(SystemExit, match="not a run folder"):
+            compare_runs.expand(str(tmp_path / not_a_run))
+
+
+def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
+    rows = lambda steps: [{"eval/env_steps": s, "y": s / 1e6} for s in steps]
+    x, y = compare_runs._curve("g", [rows([1e6, 2e6, 3e6]), rows([1e6, 2e6])], lambda r: r["eval/env_steps"],
+                               lambda r: r["y"])
+    assert x.tolist() == [1e6, 2e6] and y.shape == (2, 2) and y[0].tolist() == [1.0, 2.0]
+    assert "keeps the 2 steps" in capsys.readouterr().err
+    with pytest.raises(SystemExit, match="share no evaluation step"):
+        compare_runs._curve("g", [rows([1e6]), rows([2e6])], lambda r: r["eval/env_steps"], lambda r: r["y"])
+    # the plot of a one-run group and of a two-run group (its band) is written
+    for i, target in enumerate((0.5, 0.7, 0.6)):
+        _metrics(str(tmp_path / f"run-00{i}"), target, 3_000_000)
+    runs = {"one": [compare_runs.read(str(tmp_path / "run-000"))],
+            "two": [compare_runs.read(str(tmp_path / f"run-00{i}")) for i in (1, 2)]}
+    compare_runs.plot(runs, str(tmp_path / "curves.png"), "t")
+    assert (tmp_path / "curves.png").stat().st_size > 0

@@ -9,7 +9,7 @@ import pytest
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
 from cmsac_jax.runner import train_run
-from cmsac_jax.sweep import check_sweep, grid, over_seeds, plan_memory, sweep_markdown, train_sweep
+from cmsac_jax.sweep import check_sweep, find_seed_axis, grid, over_seeds, plan_memory, sweep_markdown, train_sweep
 from cmsac_jax.toy import ToyLiftTilt
 from cmsac_jax.training import Hyperparams, make_trainer
 
@@ -67,6 +67,7 @@ def test_sweep_writes_one_run_folder_and_entry_per_run(sweep_result):
         assert (run / "metrics.jsonl").is_file() and (run / "config.yaml").is_file()
         assert config_lib.load(str(run / "config.yaml")).algo.actor_lr == LRS[i]
     assert (out / "sweep.md").read_text().startswith("# Sweep: 3 runs")
+    assert "over_seeds" not in summary, "no seed axis: nothing to group over seeds"
 
 
 def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
@@ -94,19 +95,31 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
 def test_over_seeds_groups_runs_that_differ_only_in_their_seed():
     rows = [("cmsac", 0.1, 0, 0.9), ("cmsac", 0.1, 1, 0.7), ("msac", 0.1, 0, 0.5), ("msac", 0.1, 1, 0.6),
             ("cmsac", 0.2, 0, 0.95), ("cmsac", 0.2, 1, None)]
-    entries = [{"run": f"run-{i:03d}", "settings": {"algo.name": a, "algo.tau": t, "seed": sd},
+    entries = [{"run": f"run-{i:03d}", "settings": {"algo.name": a, "algo.tau": t, "train.seed": sd},
                 "final": {} if v is None else {"eval/target_reward": v}} for i, (a, t, sd, v) in enumerate(rows)]
-    groups = over_seeds(entries, ["algo.name", "algo.tau"], "eval/target_reward")
+    axes = {"algo.name": ["cmsac", "msac"], "algo.tau": [0.1, 0.2], "train.seed": [0, 1]}
+    assert find_seed_axis(axes) == "train.seed" and find_seed_axis({"seed": [0]}) == "seed"
+    assert find_seed_axis({"algo.tau": [0.1]}) is None
+    groups = over_seeds(entries, "train.seed", ["algo.name", "algo.tau"], "eval/target_reward")
     assert [(g["settings"]["algo.name"], g["settings"]["algo.tau"]) for g in groups] == [
         ("cmsac", 0.2), ("cmsac", 0.1), ("msac", 0.1)], "best mean first"
     # a run without a final value is left out of its group's statistics, not counted as zero
     assert groups[0]["mean"]["eval/target_reward"] == 0.95 and groups[0]["runs"] == ["run-004", "run-005"]
+    assert groups[0]["n"]["eval/target_reward"] == 1 and groups[0]["std"]["eval/target_reward"] is None
     assert groups[1]["mean"]["eval/target_reward"] == pytest.approx(0.8)
-    assert groups[1]["std"]["eval/target_reward"] == pytest.approx(0.1)
-    summary = {"num_runs": 6, "axes": {"algo.name": ["cmsac", "msac"], "algo.tau": [0.1, 0.2], "seed": [0, 1]},
-               "sorted_by": "eval/target_reward", "runs": entries, "over_seeds": groups}
+    assert groups[1]["std"]["eval/target_reward"] == pytest.approx(np.std([0.9, 0.7], ddof=1))
+    summary = {"num_runs": 6, "axes": axes, "sorted_by": "eval/target_reward", "runs": entries, "over_seeds": groups}
     table = sweep_markdown(summary).split("## Over seeds")[1]
-    assert "| cmsac | 0.1 | 0, 1 | 0.8 ± 0.1 |" in table
+    assert "| cmsac | 0.1 | 0, 1 | 0.8 ± 0.14 |" in table and "| cmsac | 0.2 | 0, 1 | 0.95 (1 seed) |" in table
+
+
+def test_over_seeds_takes_list_valued_axes():
+    weights = [[0.85, 0.15], [0.5, 0.5]]
+    entries = [{"run": f"run-{i:03d}", "settings": {"algo.msac_weights": w, "seed": sd},
+                "final": {"eval/target_reward": 0.1 * i}} for i, (w, sd) in enumerate((w, sd) for w in weights for sd in (0, 1))]
+    groups = over_seeds(entries, "seed", ["algo.msac_weights"], "eval/target_reward")
+    assert [g["settings"]["algo.msac_weights"] for g in groups] == [weights[1], weights[0]]
+    assert groups[0]["runs"] == ["run-002", "run-003"] and groups[0]["mean"]["eval/target_reward"] == pytest.approx(0.25)
 
 
 @pytest.mark.parametrize("key", ["algo.hidden_sizes", "train.num_envs", "train.updates_per_step",

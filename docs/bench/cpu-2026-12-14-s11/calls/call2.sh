@@ -8,7 +8,7 @@ four="--xla_gpu_dot_merger_threshold_mb=0 --xla_gpu_unsupported_enable_triton_mu
 upd() {  # upd NAME XLA_FLAGS [--set ...]: one row, its own process
   local n=$1 f=$2; shift 2
   echo "== $n at $(el) s"
-  XLA_FLAGS="$f" timeout 60 python3 benchmarks/update_throughput.py --config $p --batch-sizes 512 --updates 1000 \
+  XLA_FLAGS="$f" timeout 90 python3 benchmarks/update_throughput.py --config $p --batch-sizes 512 --updates 1000 \
     --out $OUT/r/upd_$n.json "$@" 2>&1 | grep "^|" | tail -1
 }
 upd default ""
