@@ -9,8 +9,8 @@
 # step, graphs on and off), "kernels" (the networks' passes as Pallas kernels,
 # cmsac_jax/fused_mlp.py, in the update and the real chunk), "flags" (XLA GPU flags one at a
 # time: programmatic dependent launch, the latency-hiding scheduler, fusion options; session
-# 10: the dot merger alone mixed, the others within the machine's noise, four together 1.04x)
-# and "tiling" (the exhaustive Triton tiling search; it compiles for minutes, so set
+# 10: the dot merger alone mixed, the others within the machine's noise, four together 1.04x),
+# "together" (the four flags, bfloat16 and the previous critics at once; not yet run) and "tiling" (the exhaustive Triton tiling search; it compiles for minutes, so set
 # UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
 # CMSAC_GPU_GRAPHS=off or names one of their flags in XLA_FLAGS.
 #   bash benchmarks/levers.sh runs/levers
@@ -93,11 +93,12 @@ fi
 if [[ " $groups " == *" tiling "* ]]; then  # compiles for minutes: set UPD_TIMEOUT
   upd tiling_search XLA_FLAGS=--xla_gpu_exhaustive_tiling_search=true
 fi
+# session 10's four XLA flags that measured 1.01x or more alone
+merger=--xla_gpu_dot_merger_threshold_mb=0
+multi_output=--xla_gpu_unsupported_enable_triton_multi_output_fusion=true
+warps=--xla_gpu_experimental_enable_triton_warp_specialization=true
+autotuner=--xla_gpu_experimental_enable_fusion_autotuner=true
 if [[ " $groups " == *" flags "* ]]; then  # session 10: XLA's GPU flags one by one, under the default graphs
-  merger=--xla_gpu_dot_merger_threshold_mb=0
-  multi_output=--xla_gpu_unsupported_enable_triton_multi_output_fusion=true
-  warps=--xla_gpu_experimental_enable_triton_warp_specialization=true
-  autotuner=--xla_gpu_experimental_enable_fusion_autotuner=true
   upd default
   upd pdl XLA_FLAGS=--xla_gpu_enable_pdl=true
   upd latency_hiding XLA_FLAGS=--xla_gpu_enable_latency_hiding_scheduler=true
@@ -112,6 +113,13 @@ if [[ " $groups " == *" flags "* ]]; then  # session 10: XLA's GPU flags one by 
   # rows also had the since-removed algo.actor_input_grad=own (1.02x and 1.00x alone in two
   # calls); not the default
   upd four_together XLA_FLAGS="$merger $multi_output $autotuner $warps"
+  upd default_again
+fi
+if [[ " $groups " == *" together "* ]]; then  # every lever that made the update faster, at once
+  upd default
+  upd all_levers XLA_FLAGS="$merger $multi_output $autotuner $warps" algo.matmul_precision=bfloat16 \
+    algo.actor_critics=previous
+  upd bf16_previous algo.matmul_precision=bfloat16 algo.actor_critics=previous
   upd default_again
 fi
 if [[ " $groups " == *" kernels "* ]]; then  # session 9: each stacked network pass as one Pallas kernel

@@ -223,6 +223,11 @@ def find_seed_axis(axes: Mapping[str, Any]) -> str | None:
     return next((a for a in axes if _canonical(a) == "train.seed"), None)
 
 
+def _mean_and_std(values) -> tuple[float, float | None]:
+    """The mean and the sample standard deviation of a few runs' values (None below two)."""
+    return float(np.mean(values)), float(np.std(values, ddof=1)) if len(values) > 1 else None
+
+
 def over_seeds(entries: list[dict], seed_axis: str, axes: list[str], key: str) -> list[dict]:
     """The runs that differ only in their seed, as one group per setting of the other axes: for
     every final value, how many seeds have it (`n`), their mean and their sample standard
@@ -232,15 +237,18 @@ def over_seeds(entries: list[dict], seed_axis: str, axes: list[str], key: str) -
         groups.setdefault(json.dumps([e["settings"][a] for a in axes]), []).append(e)
     out = []
     for members in groups.values():
-        finals = sorted({k for e in members for k in e["final"]})
-        values = {k: [e["final"][k] for e in members if e["final"].get(k) is not None] for k in finals}
-        values = {k: v for k, v in values.items() if v}
+        values: dict[str, list] = {}
+        for e in members:
+            for k, v in e["final"].items():
+                if v is not None:
+                    values.setdefault(k, []).append(v)
+        stats = {k: _mean_and_std(v) for k, v in sorted(values.items())}
         out.append({"settings": {a: members[0]["settings"][a] for a in axes},
                     "runs": sorted(e["run"] for e in members),
                     "seeds": sorted(e["settings"][seed_axis] for e in members),
-                    "n": {k: len(v) for k, v in values.items()},
-                    "mean": {k: float(np.mean(v)) for k, v in values.items()},
-                    "std": {k: float(np.std(v, ddof=1)) if len(v) > 1 else None for k, v in values.items()}})
+                    "n": {k: len(v) for k, v in sorted(values.items())},
+                    "mean": {k: m for k, (m, _) in stats.items()},
+                    "std": {k: sd for k, (_, sd) in stats.items()}})
     out.sort(key=lambda g: -g["mean"].get(key, -np.inf))
     return out
 
