@@ -57,6 +57,7 @@ class LoadedRun:
     step: int
     actor: Any
     policy: Callable  # (actor_params, obs, key=None) -> actions
+    program_key: str  # what the evaluation programs depend on besides the actor params
 
 
 def _parse_list(text: str, kind, what: str) -> list:
@@ -125,7 +126,11 @@ def load_run(path: str, step: int | None) -> LoadedRun:
     _check_shapes(actor, abstract, path, step)
     ckpt.close()
     name = os.path.basename(os.path.normpath(path))
-    return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy)
+    # the env, the networks and their matmul precision make the policy's program; the actor's
+    # values are its argument
+    program_key = repr((cfg.env, trainer.nets, cfg.algo.matmul_precision))
+    return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy,
+                     program_key=program_key)
 
 
 def _check_shapes(actor, abstract, path, step) -> None:
@@ -140,15 +145,18 @@ def _check_shapes(actor, abstract, path, step) -> None:
 # --------------------------------------------------------------------------- the compiled evaluation
 
 
-def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SEED,
-                    disturbance: list[float] | None = None, return_states: bool = False) -> dict:
-    """All episodes (times every disturbance magnitude) of one trajectory family in one program.
+def evaluation_program(env, policy_fn: Callable, episodes: int, disturbance: list[float] | None = None,
+                       return_states: bool = False) -> Callable:
+    """All episodes (times every disturbance magnitude) of one trajectory family in one program,
+    as `run(params, seed=EVAL_SEED) -> per-episode arrays`.
 
-    policy_fn(obs (copies, obs_size), key) -> actions (copies, action_size); a learned actor is
-    evaluated deterministically (it ignores the key). disturbance: magnitudes in newtons (std of
-    the Gaussian kick per force component; the env's `disturbance_scale` is in action units).
-    Returns per-episode numpy arrays: normalized target/lift reward, on-target ratio, length,
-    termination flags; with `disturbance`, arrays have a leading magnitude axis.
+    policy_fn(params, obs (copies, obs_size), key) -> actions (copies, action_size); a learned
+    actor is evaluated deterministically (it ignores the key). The params are the program's
+    argument, so runs with the same env and networks share one traced and compiled program.
+    disturbance: magnitudes in newtons (std of the Gaussian kick per force component; the env's
+    `disturbance_scale` is in action units). `run` returns per-episode numpy arrays: normalized
+    target/lift reward, on-target ratio, length, termination flags; with `disturbance`, arrays
+    have a leading magnitude axis; with `return_states`, the states under "_states".
     """
     import jax
     import jax.numpy as jnp
@@ -158,7 +166,7 @@ def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SE
     mags = [0.0] if disturbance is None else list(disturbance)
     T = env.episode_length
 
-    def program(key):
+    def program(params, key):
         keys = jax.random.split(key, episodes)
         states = jax.vmap(env.reset)(keys)
         # the same episodes at every magnitude: tile, then overwrite the disturbance scale
@@ -166,7 +174,8 @@ def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SE
         scale = jnp.repeat(jnp.asarray(mags, jnp.float32) / env.config.action_scale, episodes)
         info = dict(states.info, disturbance_scale=scale)
         states = states.replace(info=info)
-        res = rollout(env, policy_fn, states, T, jax.random.fold_in(key, 1), return_states)
+        policy = lambda obs, k: policy_fn(params, obs, k)
+        res = rollout(env, policy, states, T, jax.random.fold_in(key, 1), return_states)
         out = {
             "target_reward": res.metric_sums["r_target"] / T,
             "lift_reward": res.metric_sums["r_lift"] / T,
@@ -178,13 +187,18 @@ def evaluate_policy(env, policy_fn: Callable, episodes: int, seed: int = EVAL_SE
         out = {k: v.reshape(len(mags), episodes) for k, v in out.items()}
         return out, (res.states if return_states else None)
 
-    out, states = jax.jit(program)(jax.random.PRNGKey(seed))
-    out = {k: np.asarray(v) for k, v in jax.device_get(out).items()}
-    if disturbance is None:
-        out = {k: v[0] for k, v in out.items()}
-    if return_states:
-        out["_states"] = states
-    return out
+    compiled = jax.jit(program)
+
+    def run(params, seed: int = EVAL_SEED) -> dict:
+        out, states = compiled(params, jax.random.PRNGKey(seed))
+        out = {k: np.asarray(v) for k, v in jax.device_get(out).items()}
+        if disturbance is None:
+            out = {k: v[0] for k, v in out.items()}
+        if return_states:
+            out["_states"] = states
+        return out
+
+    return run
 
 
 def summarize(per_episode: dict) -> dict:
@@ -345,14 +359,23 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     bar = tqdm(total=tasks, desc="evaluating", file=sys.stderr, disable=not progress)
     result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
     video_note = None
+    programs = {}  # runs with the same env and networks share one program per trajectory family
+
+    def program(run, trajectory, mags=None):
+        key = (run.program_key, trajectory, tuple(mags or ()))
+        if key not in programs:
+            env = envs.from_config(run.cfg.env, trajectory)
+            policy = lambda params, obs, key, policy=run.policy: policy(params, obs)
+            programs[key] = env, evaluation_program(env, policy, episodes, mags, return_states=video and not mags)
+        return programs[key]
+
     for run in runs:
         entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": run.cfg.env.trajectory,
                  "trajectories": {}, "robustness": []}
-        policy = lambda obs, key, run=run: run.policy(run.actor, obs)
         for t in trajectories:
             bar.set_postfix_str(f"{run.name}: {t}")
-            env = envs.from_config(run.cfg.env, t)
-            per = evaluate_policy(env, policy, episodes, return_states=video)
+            env, evaluate_run = program(run, t)
+            per = evaluate_run(run.actor)
             entry["trajectories"][t] = summarize(per)
             if video and video_note is None:
                 try:
@@ -365,8 +388,8 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
             bar.update(1)
         if mags:
             bar.set_postfix_str(f"{run.name}: robustness")
-            env = envs.from_config(run.cfg.env)
-            per = evaluate_policy(env, policy, episodes, disturbance=mags)
+            _, evaluate_run = program(run, run.cfg.env.trajectory, mags)
+            per = evaluate_run(run.actor)
             for i, m in enumerate(mags):
                 tr = per["target_reward"][i]
                 entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),
@@ -381,7 +404,8 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     write_markdown(result, os.path.join(out, "eval.md"))
     metrics = {r.name: read_metrics(os.path.join(r.path, "metrics.jsonl")) for r in runs}
     plot_results(result, metrics, out)
-    print(f"wrote {out}/eval.json and eval.md")
+    print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation programs for {len(runs)} runs: "
+          f"runs with the same env and networks share them)")
     for name, r in result["runs"].items():
         for t, s in r["trajectories"].items():
             print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "

@@ -2,8 +2,10 @@
 
 import json
 import os
+import shutil
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -17,16 +19,22 @@ T = 50  # the smoke config's episode length
 
 @pytest.fixture(scope="module")
 def evaluated(smoke_run, tmp_path_factory):
+    """The smoke run and a copy of it without its last checkpoint (another actor, the same config
+    and folder name), side by side."""
     run, _ = smoke_run
+    earlier = tmp_path_factory.mktemp("earlier") / run.name
+    shutil.copytree(run, earlier)
+    last = max(int(p) for p in os.listdir(earlier / "checkpoints"))
+    shutil.rmtree(earlier / "checkpoints" / str(last))
     out = tmp_path_factory.mktemp("eval") / "first"
-    proc = run_cli("evaluate.py", "--run", str(run), "--run", str(run), "--trajectories", "ellipse,square",
+    proc = run_cli("evaluate.py", "--run", str(run), "--run", str(earlier), "--trajectories", "ellipse,square",
                    "--episodes", "6", "--disturbance", "0,10", "--video", "--out", str(out), "--no-progress",
                    check=True)
     return run, out, proc
 
 
 def test_all_outputs_appear_with_their_keys(evaluated):
-    run, out, _ = evaluated
+    run, out, proc = evaluated
     result = json.loads((out / "eval.json").read_text())
     assert len(result["runs"]) == 2, "two --run flags are compared side by side"
     for entry in result["runs"].values():
@@ -38,6 +46,12 @@ def test_all_outputs_appear_with_their_keys(evaluated):
             assert t["episodes"] == 6 and 0.0 <= t["target_reward_mean"] <= 1.0
         assert [e["magnitude"] for e in entry["robustness"]] == [0.0, 10.0]
         assert {"magnitude", "target_reward_mean", "target_reward_std"} <= set(entry["robustness"][0])
+    (name0, first), (name1, second) = result["runs"].items()
+    assert (name0, name1) == (f"0:{run.name}", f"1:{run.name}"), "runs of one folder name are told apart"
+    assert second["step"] < first["step"]
+    # one program per trajectory family and the robustness, shared by both runs, each on its own actor
+    assert "3 evaluation programs for 2 runs" in proc.stdout
+    assert first["trajectories"]["ellipse"] != second["trajectories"]["ellipse"]
     md = (out / "eval.md").read_text()
     assert "| square |" in md and "Robustness" in md
     for png in ("on_target_hist.png", "robustness.png", "learning_curves.png"):
@@ -71,20 +85,30 @@ def tray_env():
     return envs.make("tray_balance", trajectory="ellipse", episode_length=T)
 
 
-def test_random_policy_scores_below_holding_the_tray_level(tray_env):
-    random = evaluate.evaluate_policy(
-        tray_env, lambda obs, key: jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1), 8)
+@pytest.fixture(scope="module")
+def scripted(tray_env):
+    """A random policy and holding the tray level, 8 episodes at 0 and 40 N, in one program whose
+    params pick the policy (a scripted policy needs none: one compile serves both)."""
     hold = hold_level(tray_env)
-    level = evaluate.evaluate_policy(tray_env, lambda obs, key: hold(obs), 8)
+
+    def policy(holds, obs, key):
+        random = jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1)
+        return jnp.where(holds, hold(obs), random)
+
+    run = evaluate.evaluation_program(tray_env, policy, 8, disturbance=[0.0, 40.0])
+    return run(jnp.asarray(False)), run(jnp.asarray(True))
+
+
+def test_random_policy_scores_below_holding_the_tray_level(scripted):
+    random, level = ({k: v[0] for k, v in per.items()} for per in scripted)  # no disturbance
     assert evaluate.summarize(level)["lift_reward_mean"] > 0.9
     assert evaluate.summarize(random)["lift_reward_mean"] < 0.3
     assert np.all(level["length"] == T), "holding the tray level survives the whole episode"
 
 
-def test_disturbance_lowers_the_scripted_controllers_lift_reward(tray_env):
-    hold = hold_level(tray_env)
-    per = evaluate.evaluate_policy(tray_env, lambda obs, key: hold(obs), 4, disturbance=[0.0, 40.0])
-    assert per["lift_reward"].shape == (2, 4)
+def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
+    _, per = scripted
+    assert per["lift_reward"].shape == (2, 8)
     assert per["lift_reward"][1].mean() < per["lift_reward"][0].mean()
 
 
