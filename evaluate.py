@@ -6,7 +6,8 @@
 
 Every evaluation is one compiled, vmapped program per trajectory family: all episodes at once,
 the deterministic policy (the actor's mean), and fixed evaluation seeds, so two evaluations of
-the same checkpoint agree exactly. Normalized rewards are an episode's sum of per-step reward
+the same checkpoint agree exactly. The actor is the program's argument: runs with the same env
+and networks share the program. Normalized rewards are an episode's sum of per-step reward
 divided by T, so steps lost to an early termination count as zero.
 """
 
@@ -365,7 +366,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
         key = (run.program_key, trajectory, tuple(mags or ()))
         if key not in programs:
             env = envs.from_config(run.cfg.env, trajectory)
-            policy = lambda params, obs, key, policy=run.policy: policy(params, obs)
+            policy = lambda params, obs, _key, policy=run.policy: policy(params, obs)  # deterministic
             programs[key] = env, evaluation_program(env, policy, episodes, mags, return_states=video and not mags)
         return programs[key]
 
