@@ -2,12 +2,12 @@
 
     python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N]
         [--trajectories ellipse,s_curve,square,triangle] [--episodes 100]
-        [--disturbance 0,5,10,20,40] [--video] [--out DIR]
+        [--disturbance 0,5,10,20,40] [--video] [--video-size 640x480] [--out DIR]
 
-Every evaluation is one compiled, vmapped program per trajectory family: all episodes at once,
-the deterministic policy (the actor's mean), and fixed evaluation seeds, so two evaluations of
-the same checkpoint agree exactly. The actor is the program's argument: runs with the same env
-and networks share the program. Normalized rewards are an episode's sum of per-step reward
+A run's whole evaluation is one compiled, vmapped program: all episodes of every trajectory and
+of every disturbance magnitude at once, the deterministic policy (the actor's mean), and fixed
+evaluation seeds, so two evaluations of the same checkpoint agree exactly. The actor is the
+program's argument: runs with the same env and networks share the program. Normalized rewards are an episode's sum of per-step reward
 divided by T, so steps lost to an early termination count as zero.
 """
 
@@ -29,6 +29,7 @@ if "--video" in sys.argv:
 
 EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
 TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")
+MAX_VIDEO = (1280, 960)  # the scene's offscreen buffer (envs/scene.py)
 
 
 class EvalError(ValueError):
@@ -45,6 +46,8 @@ def parse_args(argv=None):
                    help="robustness sweep on each run's training path: standard deviations in newtons of the "
                         "Gaussian force added to every anchor force every 10 steps; '' to skip")
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
+    p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
+                                                             f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]}")
     p.add_argument("--out", default=None, help="output folder (default: <run>/eval-<step>, or evals/<a>-vs-<b>)")
     p.add_argument("--no-progress", action="store_true")
     return p.parse_args(argv)
@@ -69,7 +72,18 @@ def _parse_list(text: str, kind, what: str) -> list:
         raise EvalError(f"--{what}: cannot read {text!r}; expected comma-separated values such as 0,5,10") from None
 
 
-def validate_args(args) -> tuple[list[str], list[float]]:
+def _video_size(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise EvalError(f"--video-size: cannot read {text!r}; expected WIDTHxHEIGHT such as 640x480") from None
+    if not (8 <= width <= MAX_VIDEO[0] and 8 <= height <= MAX_VIDEO[1]) or width % 8 or height % 8:
+        raise EvalError(f"--video-size {text}: width and height must be multiples of 8, at most "
+                        f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (the scene's offscreen buffer)")
+    return width, height
+
+
+def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     import envs
 
     trajectories = _parse_list(args.trajectories, str, "trajectories")
@@ -86,7 +100,7 @@ def validate_args(args) -> tuple[list[str], list[float]]:
             raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
-    return trajectories, mags
+    return trajectories, mags, _video_size(args.video_size)
 
 
 def load_run(path: str, step: int | None) -> LoadedRun:
@@ -146,37 +160,42 @@ def _check_shapes(actor, abstract, path, step) -> None:
 # --------------------------------------------------------------------------- the compiled evaluation
 
 
-def evaluation_program(env, policy_fn: Callable, episodes: int, disturbance: list[float] | None = None,
-                       return_states: bool = False) -> Callable:
-    """All episodes (times every disturbance magnitude) of one trajectory family in one program,
-    as `run(params, seed=EVAL_SEED) -> per-episode arrays`.
+def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tuple[str, float]],
+                       video_cells: tuple[int, ...] = ()) -> Callable:
+    """All episodes of every cell, a (trajectory family, disturbance magnitude) pair, in one
+    program, as `run(params, seed=EVAL_SEED) -> [per-episode arrays of each cell]`.
 
-    policy_fn(params, obs (copies, obs_size), key) -> actions (copies, action_size); a learned
-    actor is evaluated deterministically (it ignores the key). The params are the program's
-    argument, so runs with the same env and networks share one traced and compiled program.
-    disturbance: magnitudes in newtons (std of the Gaussian kick per force component; the env's
-    `disturbance_scale` is in action units). `run` returns per-episode numpy arrays: normalized
-    target/lift reward, on-target ratio, length, termination flags; with `disturbance`, arrays
-    have a leading magnitude axis; with `return_states`, the states under "_states".
+    env: a TrayBalance over the cells' families (``envs.make(..., trajectory=(...))``), or over
+    the one family they share. Every cell runs the same `episodes` episodes (the same reset
+    keys), so a cell's numbers do not depend on the other cells. policy_fn(params, obs
+    (copies, obs_size), key) -> actions (copies, action_size); a learned actor is evaluated
+    deterministically (it ignores the key). The params are the program's argument, so runs with
+    the same env and networks share one traced and compiled program. Magnitudes are in newtons
+    (std of the Gaussian kick per force component; the env's `disturbance_scale` is in action
+    units). Each cell's dict holds per-episode numpy arrays: normalized target/lift reward,
+    on-target ratio, length, termination flags; the cells in `video_cells` also hold their
+    first episode's states, step by step, under "_states".
     """
     import jax
     import jax.numpy as jnp
 
     from cmsac_jax.acting import rollout
 
-    mags = [0.0] if disturbance is None else list(disturbance)
-    T = env.episode_length
+    several = not isinstance(env.trajectory, str)
+    missing = sorted({t for t, _ in cells} - set(env.trajectories))
+    if missing or not cells:
+        raise ValueError(f"cells {cells}: the env follows {env.trajectories}; build it over {missing or 'some cells'}")
+    n, T = len(cells), env.episode_length
+    family = np.repeat([env.trajectories.index(t) for t, _ in cells], episodes).astype(np.int32)
+    scale = np.repeat(np.float32([m for _, m in cells]) / np.float32(env.config.action_scale), episodes)
 
     def program(params, key):
-        keys = jax.random.split(key, episodes)
-        states = jax.vmap(env.reset)(keys)
-        # the same episodes at every magnitude: tile, then overwrite the disturbance scale
-        states = jax.tree.map(lambda x: jnp.concatenate([x] * len(mags)), states)
-        scale = jnp.repeat(jnp.asarray(mags, jnp.float32) / env.config.action_scale, episodes)
-        info = dict(states.info, disturbance_scale=scale)
-        states = states.replace(info=info)
+        keys = jnp.concatenate([jax.random.split(key, episodes)] * n)  # the same episodes in every cell
+        states = jax.vmap(env.reset)(keys, jnp.asarray(family)) if several else jax.vmap(env.reset)(keys)
+        states = states.replace(info=dict(states.info, disturbance_scale=jnp.asarray(scale)))
         policy = lambda obs, k: policy_fn(params, obs, k)
-        res = rollout(env, policy, states, T, jax.random.fold_in(key, 1), return_states)
+        copies = tuple(c * episodes for c in video_cells)
+        res = rollout(env, policy, states, T, jax.random.fold_in(key, 1), copies)
         out = {
             "target_reward": res.metric_sums["r_target"] / T,
             "lift_reward": res.metric_sums["r_lift"] / T,
@@ -185,19 +204,17 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, disturbance: lis
             "truncated": res.metric_sums["truncated"],
             **{t: res.metric_sums[t] for t in TERMINATIONS},
         }
-        out = {k: v.reshape(len(mags), episodes) for k, v in out.items()}
-        return out, (res.states if return_states else None)
+        return {k: v.reshape(n, episodes) for k, v in out.items()}, res.states
 
     compiled = jax.jit(program)
 
-    def run(params, seed: int = EVAL_SEED) -> dict:
+    def run(params, seed: int = EVAL_SEED) -> list[dict]:
         out, states = compiled(params, jax.random.PRNGKey(seed))
         out = {k: np.asarray(v) for k, v in jax.device_get(out).items()}
-        if disturbance is None:
-            out = {k: v[0] for k, v in out.items()}
-        if return_states:
-            out["_states"] = states
-        return out
+        per_cell = [{k: v[c] for k, v in out.items()} for c in range(n)]
+        for i, c in enumerate(video_cells):
+            per_cell[c]["_states"] = jax.tree.map(lambda x: x[:, i], states)
+        return per_cell
 
     return run
 
@@ -303,8 +320,9 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
     return files
 
 
-def write_video(env, states, path: str, fps: int = 50) -> str:
-    """Renders copy 0's episode; raises RuntimeError with an install hint where GL is missing."""
+def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps: int = 50) -> str:
+    """Renders one copy's episode (states' leaves (T, ...)) at size (width, height); raises
+    RuntimeError with an install hint where GL is missing."""
     import imageio.v2 as imageio
     import jax
 
@@ -312,7 +330,8 @@ def write_video(env, states, path: str, fps: int = 50) -> str:
 
     ps = states.pipeline_state  # copy 0's states, leaves (T, ...)
     targets = jax.vmap(env.target_world)(ps)
-    frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets))
+    frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
+                           height=size[1], width=size[0])
     with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as w:
         for fr in frames:
             w.append_data(fr)
@@ -325,7 +344,7 @@ def main(argv=None) -> int:
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
     try:
-        trajectories, mags = validate_args(args)
+        trajectories, mags, video_size = validate_args(args)
         out = args.out
         if out is None:
             if len(args.run) == 1:
@@ -345,10 +364,20 @@ def main(argv=None) -> int:
     except EvalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    return run_evaluation(runs, trajectories, mags, args.episodes, out, args.video, not args.no_progress)
+    return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
+                          not args.no_progress)
 
 
-def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video, progress=True) -> int:
+def evaluation_cells(trajectories: list[str], mags: list[float], trained_on: str) -> list[tuple[str, float]]:
+    """One run's cells: every trajectory undisturbed, then its training path at every magnitude
+    (the undisturbed one shared where both ask for it)."""
+    cells = [(t, 0.0) for t in trajectories]
+    return cells + [c for c in dict.fromkeys((trained_on, float(m)) for m in mags) if c not in cells]
+
+
+def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video: tuple[int, int] | None,
+                   progress=True) -> int:
+    """video: the videos' (width, height), or None for none."""
     from tqdm import tqdm
 
     import envs
@@ -356,47 +385,40 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     from cmsac_jax.runner import read_metrics
 
     os.makedirs(out)
-    tasks = len(runs) * (len(trajectories) + (1 if mags else 0))
-    bar = tqdm(total=tasks, desc="evaluating", file=sys.stderr, disable=not progress)
+    bar = tqdm(total=len(runs), desc="evaluating", file=sys.stderr, disable=not progress)
     result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
     video_note = None
-    programs = {}  # runs with the same env and networks share one program per trajectory family
-
-    def program(run, trajectory, mags=None):
-        key = (run.program_key, trajectory, tuple(mags or ()))
-        if key not in programs:
-            env = envs.from_config(run.cfg.env, trajectory)
-            policy = lambda params, obs, _key, policy=run.policy: policy(params, obs)  # deterministic
-            programs[key] = env, evaluation_program(env, policy, episodes, mags, return_states=video and not mags)
-        return programs[key]
+    programs = {}  # runs with the same env and networks share one program
 
     for run in runs:
-        entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": run.cfg.env.trajectory,
-                 "trajectories": {}, "robustness": []}
-        for t in trajectories:
-            bar.set_postfix_str(f"{run.name}: {t}")
-            env, evaluate_run = program(run, t)
-            per = evaluate_run(run.actor)
-            entry["trajectories"][t] = summarize(per)
-            if video and video_note is None:
-                try:
-                    path = os.path.join(out, f"{run.name}-{t}.mp4")
-                    write_video(env, per["_states"], path)
-                    result["videos"].append(os.path.basename(path))
-                except (RuntimeError, ImportError) as e:
-                    video_note = f"video skipped: {e}"
-                    print(video_note, file=sys.stderr)
-            bar.update(1)
-        if mags:
-            bar.set_postfix_str(f"{run.name}: robustness")
-            _, evaluate_run = program(run, run.cfg.env.trajectory, mags)
-            per = evaluate_run(run.actor)
-            for i, m in enumerate(mags):
-                tr = per["target_reward"][i]
-                entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),
-                                            "target_reward_std": float(np.std(tr))})
-            bar.update(1)
+        trained_on = run.cfg.env.trajectory
+        cells = evaluation_cells(trajectories, mags, trained_on)
+        key = (run.program_key, tuple(cells))
+        if key not in programs:
+            env = envs.from_config(run.cfg.env, tuple(dict.fromkeys(t for t, _ in cells)))
+            policy = lambda params, obs, _key, policy=run.policy: policy(params, obs)  # deterministic
+            shown = tuple(range(len(trajectories))) if video else ()  # each path's first episode
+            programs[key] = env, evaluation_program(env, policy, episodes, cells, shown)
+        env, evaluate_run = programs[key]
+        bar.set_postfix_str(run.name)
+        per = evaluate_run(run.actor)
+        entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": trained_on,
+                 "trajectories": {t: summarize(per[i]) for i, t in enumerate(trajectories)}, "robustness": []}
+        for m in mags:
+            tr = per[cells.index((trained_on, float(m)))]["target_reward"]
+            entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),
+                                        "target_reward_std": float(np.std(tr))})
+        for i, t in enumerate(trajectories if video and video_note is None else ()):
+            try:
+                path = os.path.join(out, f"{run.name}-{t}.mp4")
+                write_video(env, per[i]["_states"], path, video)
+                result["videos"].append(os.path.basename(path))
+            except (RuntimeError, ImportError) as e:
+                video_note = f"video skipped: {e}"
+                print(video_note, file=sys.stderr)
+                break
         result["runs"][run.name] = entry
+        bar.update(1)
     bar.close()
     if video_note:
         result["video_skipped"] = video_note
@@ -405,8 +427,8 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     write_markdown(result, os.path.join(out, "eval.md"))
     metrics = {r.name: read_metrics(os.path.join(r.path, "metrics.jsonl")) for r in runs}
     plot_results(result, metrics, out)
-    print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation programs for {len(runs)} runs: "
-          f"runs with the same env and networks share them)")
+    print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation program{'s' * (len(programs) != 1)} "
+          f"for {len(runs)} runs: runs with the same env and networks share one)")
     for name, r in result["runs"].items():
         for t, s in r["trajectories"].items():
             print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "

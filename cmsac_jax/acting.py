@@ -22,7 +22,8 @@ class RolloutResult:
     done: jax.Array  # bool (num_copies,) the episode ended (termination or truncation) within num_steps
     terminated: jax.Array  # bool (num_copies,) it ended by termination (not truncation)
     alive: jax.Array  # float (num_steps, num_copies) 1.0 where the step counted
-    states: Optional[State] = None  # copy 0's env state after every step, leaves (num_steps, ...)
+    states: Optional[State] = None  # the state_copies' env states after every step, leaves
+    # (num_steps, len(state_copies), ...)
 
 
 def where_copies(cond: jax.Array, a, b):
@@ -40,7 +41,7 @@ def rollout(
     reset_states: State,
     num_steps: int,
     key: jax.Array,
-    return_states: bool = False,
+    state_copies: tuple[int, ...] = (),
 ) -> RolloutResult:
     """Runs `num_steps` steps of every copy in `reset_states` (leaves (num_copies, ...)).
 
@@ -48,7 +49,8 @@ def rollout(
     some `info` entry overwritten. There is no auto-reset: once a copy's episode is done its
     later steps count as zero, and it is frozen at its last pre-termination state (so a
     diverged copy cannot produce NaNs). Deterministic given `key` (passed, split per step, to
-    `policy_fn`). With `return_states`, copy 0's state after every step is returned (video).
+    `policy_fn`). The states of the copies listed in `state_copies` after every step are returned
+    (video).
     """
     num_copies = reset_states.done.shape[0]
     num_phases = reset_states.info["phase_rewards"].shape[-1]
@@ -64,8 +66,8 @@ def rollout(
         terminated = terminated | (count & (stepped.done > 0) & (stepped.info["truncation"] == 0))
         still_alive = alive * (1.0 - stepped.done)
         next_state = where_copies(still_alive > 0, stepped, state)
-        copy0 = jax.tree.map(lambda x: x[0], stepped) if return_states else None
-        return (next_state, still_alive, terminated, returns, metric_sums, length), (alive, copy0)
+        kept = jax.tree.map(lambda x: x[jnp.asarray(state_copies)], stepped) if state_copies else None
+        return (next_state, still_alive, terminated, returns, metric_sums, length), (alive, kept)
 
     init = (
         reset_states,

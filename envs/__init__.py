@@ -38,11 +38,14 @@ def config_class(name: str) -> type:
     return _lookup(name)[1]
 
 
-def make(name: str, trajectory: str = "ellipse", **overrides) -> TrayBalance:
-    """Builds an env; ``overrides`` are fields of ``config_class(name)``."""
+def make(name: str, trajectory: str | tuple[str, ...] = "ellipse", **overrides) -> TrayBalance:
+    """Builds an env; ``overrides`` are fields of ``config_class(name)``. ``trajectory`` is one
+    path family, or a tuple of them (each episode follows one; see ``TrayBalance``)."""
     env_cls, cfg_cls = _lookup(name)
-    if trajectory not in TRAJECTORIES:
-        raise ValueError(f"unknown trajectory {trajectory!r}; choose one of {TRAJECTORIES}")
+    names = (trajectory,) if isinstance(trajectory, str) else tuple(trajectory)
+    bad = [t for t in names if t not in TRAJECTORIES]
+    if bad or not names:
+        raise ValueError(f"unknown trajectory {', '.join(map(repr, bad)) or '(none given)'}; choose one of {TRAJECTORIES}")
     allowed = [f.name for f in dataclasses.fields(cfg_cls)]
     for key in overrides:
         if key not in allowed:
@@ -50,7 +53,7 @@ def make(name: str, trajectory: str = "ellipse", **overrides) -> TrayBalance:
     return env_cls(trajectory, cfg_cls(**overrides))
 
 
-def from_config(env_config, trajectory: str | None = None) -> TrayBalance:
+def from_config(env_config, trajectory: str | tuple[str, ...] | None = None) -> TrayBalance:
     """Builds the env a run config's `env` section names (`name`, `trajectory`, `params`);
     `trajectory` overrides the section's path (evaluation on unseen paths)."""
     return make(env_config.name, trajectory=trajectory or env_config.trajectory, **dict(env_config.params))

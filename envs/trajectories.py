@@ -83,10 +83,37 @@ PATHS = {
 }
 
 
+FIXED_POINTS = {"s_curve": S_CURVE_POINTS, "square": SQUARE_POINTS, "triangle": TRIANGLE_POINTS}
+# Rows of (x, y) that hold any path's parameters: the ellipse's semi-axes take one row, the
+# fixed paths one per point.
+MAX_ROWS = max(len(p) for p in FIXED_POINTS.values())
+
+
 def sample_params(name: str, rng: jax.Array, axis_min: float = 0.1, axis_max: float = 0.3) -> jax.Array:
     """Per-episode path parameters: random semi-axes for the ellipse, the fixed
     points for the others."""
     if name == "ellipse":
         return jax.random.uniform(rng, (2,), minval=axis_min, maxval=axis_max)
-    fixed = {"s_curve": S_CURVE_POINTS, "square": SQUARE_POINTS, "triangle": TRIANGLE_POINTS}
-    return jnp.asarray(fixed[name])
+    return jnp.asarray(FIXED_POINTS[name])
+
+
+# --------------------------------------------------------------------------- several families at once
+# An env over several path families (evaluation on every path in one program) keeps each
+# episode's family as an index and its parameters as (MAX_ROWS, 2) rows, zero-padded.
+
+
+def padded_params(name: str, rng: jax.Array, axis_min: float = 0.1, axis_max: float = 0.3) -> jax.Array:
+    """sample_params as (MAX_ROWS, 2) rows: the same values (and the same draw), zero-padded."""
+    rows = jnp.reshape(sample_params(name, rng, axis_min, axis_max), (-1, 2))
+    return jnp.pad(rows, ((0, MAX_ROWS - rows.shape[0]), (0, 0)))
+
+
+def _unpadded(name: str, rows: jax.Array) -> jax.Array:
+    return rows[0] if name == "ellipse" else rows[: len(FIXED_POINTS[name])]
+
+
+def point_of_family(names: tuple[str, ...], family: jax.Array, t: jax.Array, rows: jax.Array) -> jax.Array:
+    """The (x, y) of path family ``names[family]`` (a traced index) at phase t, from padded rows.
+    Each family's value is exactly what its own path function gives."""
+    branches = [lambda t, rows, name=name: PATHS[name](t, _unpadded(name, rows)) for name in names]
+    return jax.lax.switch(family, branches, t, rows)

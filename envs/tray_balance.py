@@ -135,7 +135,8 @@ class TrayState:
 
     data: mjx.Data  # physics: tray (qpos 0:7) and ball (qpos 7:14)
     arm_qpos: jax.Array  # (28,) arm joint angles, driven by IK
-    path_params: jax.Array  # per-episode trajectory parameters
+    path_params: jax.Array | dict  # per-episode trajectory parameters (with several families,
+    # {"family": index, "rows": (MAX_ROWS, 2)})
     target: jax.Array  # (3,) current target, tray frame
     steps: jax.Array  # () float32 control steps since reset; the target's
     # phase is steps / T. info["steps"] mirrors it.
@@ -154,10 +155,18 @@ class TrayBalance(Env):
     num_phases = 2  # 0 = lift, 1 = target
     phase_names = ("lift", "target")
 
-    def __init__(self, trajectory: str = "ellipse", config: TrayBalanceConfig = TrayBalanceConfig()):
-        if trajectory not in trajectories.PATHS:
-            raise ValueError(f"unknown trajectory {trajectory!r}; choose one of {tuple(trajectories.PATHS)}")
+    def __init__(self, trajectory: str | tuple[str, ...] = "ellipse", config: TrayBalanceConfig = TrayBalanceConfig()):
+        """trajectory: one path family (what training uses), or a tuple of them: each episode
+        then follows one family, drawn at reset or chosen with ``reset(rng, family=i)``, and
+        ``pipeline_state.path_params`` is ``{"family": index, "rows": padded parameters}``
+        (evaluation of every path in one program)."""
+        names = (trajectory,) if isinstance(trajectory, str) else tuple(trajectory)
+        bad = [t for t in names if t not in trajectories.PATHS]
+        if bad or not names or len(set(names)) != len(names):
+            raise ValueError(f"unknown or repeated trajectory {trajectory!r}; choose from {tuple(trajectories.PATHS)}")
         self.trajectory = trajectory
+        self.trajectories = names
+        self._several = not isinstance(trajectory, str)
         self.config = cfg = config
         p = cfg.scene_params()
         self.scene_params = p
@@ -189,10 +198,7 @@ class TrayBalance(Env):
             ),
             jnp.float32,
         )
-        self._path = trajectories.PATHS[trajectory]
-        params0 = trajectories.sample_params(
-            trajectory, jax.random.PRNGKey(0), cfg.ellipse_axis_min, cfg.ellipse_axis_max
-        )
+        params0 = self._path_params(jax.random.PRNGKey(0), 0)
         self._fallback = TrayState(
             self._data0,
             self._arm_qpos0,
@@ -230,10 +236,23 @@ class TrayBalance(Env):
 
     # -- geometry ---------------------------------------------------------------
 
-    def _target_local(self, params: jax.Array, steps) -> jax.Array:
+    def _path_params(self, rng: jax.Array, family) -> jax.Array | dict:
+        """One episode's path parameters (family: an index into self.trajectories)."""
+        lo, hi = self.config.ellipse_axis_min, self.config.ellipse_axis_max
+        if not self._several:
+            return trajectories.sample_params(self.trajectory, rng, lo, hi)
+        draws = [lambda k, name=name: trajectories.padded_params(name, k, lo, hi) for name in self.trajectories]
+        family = jnp.asarray(family, jnp.int32)
+        return {"family": family, "rows": jax.lax.switch(family, draws, rng)}
+
+    def _target_local(self, params: jax.Array | dict, steps) -> jax.Array:
         """Target in the tray frame at ball-centre height above the top surface,
         so a ball resting exactly on it scores r_target = 1."""
-        xy = self._path(jnp.asarray(steps, jnp.float32) / self.episode_length, params)
+        t = jnp.asarray(steps, jnp.float32) / self.episode_length
+        if self._several:
+            xy = trajectories.point_of_family(self.trajectories, params["family"], t, params["rows"])
+        else:
+            xy = trajectories.PATHS[self.trajectory](t, params)
         return jnp.concatenate([xy, jnp.array([self._ball_rest_z])])
 
     def anchors(self, qpos: jax.Array) -> jax.Array:
@@ -363,14 +382,21 @@ class TrayBalance(Env):
 
     # -- brax API ---------------------------------------------------------------
 
-    def reset(self, rng: jax.Array) -> State:
+    def reset(self, rng: jax.Array, family: jax.Array | int | None = None) -> State:
+        """family: with several path families, the index of this episode's (default: drawn
+        uniformly from rng). One key gives the same episode (ball, path parameters, kicks)
+        whichever env over that family resets it."""
+        if not self._several:
+            if family is not None and not (isinstance(family, int) and family == 0):
+                raise ValueError(f"family={family!r}: this env has one path family ({self.trajectory}); leave it out")
+            family = 0
+        elif family is None:
+            family = jax.random.randint(jax.random.fold_in(rng, 1), (), 0, len(self.trajectories))
         rng, k_ball, k_path = jax.random.split(rng, 3)
         offset = jax.random.uniform(k_ball, (2,), minval=-1.0, maxval=1.0)
         qpos = self._qpos0.at[7:9].add(self.config.ball_start_noise * offset)
         data = self._data0.replace(qpos=qpos)
-        params = trajectories.sample_params(
-            self.trajectory, k_path, self.config.ellipse_axis_min, self.config.ellipse_axis_max
-        )
+        params = self._path_params(k_path, family)
         zero = jnp.zeros((), jnp.float32)
         ps = TrayState(data, self._arm_qpos0, params, self._target_local(params, 0.0), zero)
         info = dict(

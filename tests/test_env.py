@@ -401,6 +401,22 @@ def test_every_trajectory_builds_and_starts_its_target_on_the_path(name):
     assert s.obs.shape == (env.observation_size,)
 
 
+def test_an_env_over_several_paths_starts_each_episode_as_that_paths_own_env_would(env):
+    names = ("square", "ellipse")
+    several = envs.make("tray_balance", trajectory=names)
+    keys = jax.random.split(jax.random.PRNGKey(5), 64)
+    for i, own_env in enumerate([envs.make("tray_balance", trajectory="square"), env]):
+        own = jax.jit(jax.vmap(own_env.reset))(keys)
+        chosen = jax.jit(jax.vmap(several.reset))(keys, jnp.full((64,), i))
+        np.testing.assert_array_equal(chosen.obs, own.obs)  # ball, target and all
+        np.testing.assert_array_equal(chosen.pipeline_state.target, own.pipeline_state.target)
+        assert np.all(chosen.pipeline_state.path_params["family"] == i)
+    drawn = jax.jit(jax.vmap(several.reset))(keys).pipeline_state.path_params["family"]
+    assert set(np.asarray(drawn).tolist()) == {0, 1}, "without a family, each episode draws one"
+    with pytest.raises(ValueError, match="one path family"):
+        envs.make("tray_balance", trajectory="square").reset(keys[0], family=1)
+
+
 _LARGE_BATCH_SCAN = """
 import jax, jax.numpy as jnp
 import envs

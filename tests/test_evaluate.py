@@ -27,10 +27,15 @@ def evaluated(smoke_run, tmp_path_factory):
     last = max(int(p) for p in os.listdir(earlier / "checkpoints"))
     shutil.rmtree(earlier / "checkpoints" / str(last))
     out = tmp_path_factory.mktemp("eval") / "first"
-    proc = run_cli("evaluate.py", "--run", str(run), "--run", str(earlier), "--trajectories", "ellipse,square",
-                   "--episodes", "6", "--disturbance", "0,10", "--video", "--out", str(out), "--no-progress",
-                   check=True)
+    args = ["--run", str(run), "--run", str(earlier), "--trajectories", "ellipse,square", "--episodes", "6",
+            "--disturbance", "0,10", "--video", "--video-size", "160x120", "--no-progress"]
+    (out.parent / "args.json").write_text(json.dumps(args))
+    proc = run_cli("evaluate.py", *args, "--out", str(out), check=True)
     return run, out, proc
+
+
+def evaluated_args(out) -> list[str]:
+    return json.loads((out.parent / "args.json").read_text())
 
 
 def test_all_outputs_appear_with_their_keys(evaluated):
@@ -49,8 +54,8 @@ def test_all_outputs_appear_with_their_keys(evaluated):
     (name0, first), (name1, second) = result["runs"].items()
     assert (name0, name1) == (f"0:{run.name}", f"1:{run.name}"), "runs of one folder name are told apart"
     assert second["step"] < first["step"]
-    # one program per trajectory family and the robustness, shared by both runs, each on its own actor
-    assert "3 evaluation programs for 2 runs" in proc.stdout
+    # one program for every trajectory and magnitude, shared by both runs, each on its own actor
+    assert "1 evaluation program for 2 runs" in proc.stdout
     assert first["trajectories"]["ellipse"] != second["trajectories"]["ellipse"]
     md = (out / "eval.md").read_text()
     assert "| square |" in md and "Robustness" in md
@@ -65,7 +70,7 @@ def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
     videos = sorted(p for p in os.listdir(out) if p.endswith(".mp4"))
     assert len(videos) == 4, videos  # 2 runs x 2 trajectories
     frames = iio.imread(out / videos[0])
-    assert frames.shape[0] == T
+    assert frames.shape == (T, 120, 160, 3), "one frame per step, at --video-size"
     assert frames.std() > 10, "a blank video"
     assert not np.array_equal(frames[0], frames[-1]), "the scene moves"
 
@@ -73,11 +78,16 @@ def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
 def test_two_evaluations_agree_exactly(evaluated, tmp_path):
     run, out, _ = evaluated
     again = tmp_path / "again"
-    assert evaluate.main(["--run", str(run), "--trajectories", "square", "--episodes", "6", "--disturbance", "",
-                          "--out", str(again), "--no-progress"]) == 0
-    first = next(iter(json.loads((out / "eval.json").read_text())["runs"].values()))
-    second = next(iter(json.loads((again / "eval.json").read_text())["runs"].values()))
-    assert first["trajectories"]["square"] == second["trajectories"]["square"]
+    run_cli("evaluate.py", *evaluated_args(out), "--out", str(again), check=True)  # loads the cached program
+    first, second = (json.loads((d / "eval.json").read_text())["runs"] for d in (out, again))
+    assert first == second
+
+
+def test_a_runs_cells_are_its_paths_then_its_training_path_under_each_magnitude():
+    cells = evaluate.evaluation_cells(["square", "ellipse"], [0.0, 10.0, 10.0], "ellipse")
+    assert cells == [("square", 0.0), ("ellipse", 0.0), ("ellipse", 10.0)], "each cell once"
+    assert evaluate.evaluation_cells(["square"], [0.0, 10.0], "ellipse") == [
+        ("square", 0.0), ("ellipse", 0.0), ("ellipse", 10.0)]
 
 
 @pytest.fixture(scope="module")
@@ -95,21 +105,24 @@ def scripted(tray_env):
         random = jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1)
         return jnp.where(holds, hold(obs), random)
 
-    run = evaluate.evaluation_program(tray_env, policy, 8, disturbance=[0.0, 40.0])
+    # the undisturbed cell twice: every cell runs the same episodes
+    run = evaluate.evaluation_program(tray_env, policy, 8, [("ellipse", 0.0), ("ellipse", 40.0), ("ellipse", 0.0)])
     return run(jnp.asarray(False)), run(jnp.asarray(True))
 
 
 def test_random_policy_scores_below_holding_the_tray_level(scripted):
-    random, level = ({k: v[0] for k, v in per.items()} for per in scripted)  # no disturbance
+    random, level = (cells[0] for cells in scripted)  # no disturbance
     assert evaluate.summarize(level)["lift_reward_mean"] > 0.9
     assert evaluate.summarize(random)["lift_reward_mean"] < 0.3
     assert np.all(level["length"] == T), "holding the tray level survives the whole episode"
 
 
 def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
-    _, per = scripted
-    assert per["lift_reward"].shape == (2, 8)
-    assert per["lift_reward"][1].mean() < per["lift_reward"][0].mean()
+    _, (calm, kicked, calm_again) = scripted
+    assert calm["lift_reward"].shape == kicked["lift_reward"].shape == (8,)
+    assert kicked["lift_reward"].mean() < calm["lift_reward"].mean()
+    for key in calm:
+        np.testing.assert_array_equal(calm_again[key], calm[key], err_msg=f"{key}: a cell's episodes differ")
 
 
 @pytest.mark.parametrize(
@@ -121,6 +134,8 @@ def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
         (["--disturbance", "0,-1"], "--disturbance: magnitudes must be >= 0"),
         (["--disturbance", "a,b"], "--disturbance: cannot read"),
         (["--step", "7"], "--step 7: "),
+        (["--video-size", "640"], "--video-size: cannot read '640'"),
+        (["--video-size", "2000x100"], "multiples of 8, at most 1280x960"),
     ],
 )
 def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args, message):

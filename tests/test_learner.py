@@ -117,7 +117,7 @@ def test_rollout_counts_steps_after_termination_as_zero():
     reset = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 3))
     # Copy 0 drops at once (lift -1), copies 1-2 hold lift 0.8 for the whole episode.
     policy = lambda obs, key: jnp.array([[-1.0, -1.0], [0.8, 0.8], [0.8, 0.8]])
-    result = jax.jit(lambda s, k: rollout(env, policy, s, 16, k, return_states=True))(reset, jax.random.PRNGKey(1))
+    result = jax.jit(lambda s, k: rollout(env, policy, s, 16, k, state_copies=(0, 2)))(reset, jax.random.PRNGKey(1))
     np.testing.assert_array_equal(result.length, [1, 16, 16])
     np.testing.assert_array_equal(result.terminated, [True, False, False])
     np.testing.assert_array_equal(result.done, [True, True, True])  # copies 1-2 truncate at T
@@ -125,7 +125,8 @@ def test_rollout_counts_steps_after_termination_as_zero():
     np.testing.assert_allclose(result.phase_returns[:, 0], [r_drop, 16.0, 16.0], rtol=1e-5)
     np.testing.assert_allclose(result.metric_sums["lift"], [-1.0, 12.8, 12.8], rtol=1e-5)
     assert result.alive.shape == (16, 3) and float(result.alive[1:, 0].sum()) == 0
-    assert result.states.obs.shape == (16, env.observation_size)
+    assert result.states.obs.shape == (16, 2, env.observation_size), "the listed copies' states, step by step"
+    assert not np.array_equal(result.states.obs[:, 0], result.states.obs[:, 1]), "copy 0 dropped, copy 2 held"
 
 
 def test_selected_critic_update_leaves_other_phases_untouched(hp):

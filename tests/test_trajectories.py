@@ -86,3 +86,18 @@ def test_s_curve_is_the_cubic_bezier_and_s_shaped():
     curv = np.cross(d1, d2)
     curv = np.sign(curv[np.abs(curv) > 1e-9])
     assert np.count_nonzero(np.diff(curv)) == 1
+
+
+@pytest.mark.parametrize("name", tr.PATHS)
+def test_padded_params_give_each_family_its_own_path_exactly(name):
+    # an env over several families keeps every episode's parameters as padded rows
+    names = tuple(tr.PATHS)
+    key = jax.random.PRNGKey(3)
+    rows = tr.padded_params(name, key)
+    assert rows.shape == (tr.MAX_ROWS, 2)
+    # compiled, with the parameters as arguments and the family batched: as the env runs them
+    own = jax.jit(jax.vmap(tr.PATHS[name], in_axes=(0, None)))(T, tr.sample_params(name, key))
+    family = jnp.full(T.shape, names.index(name), jnp.int32)
+    via_family = jax.jit(jax.vmap(lambda f, t, r: tr.point_of_family(names, f, t, r), in_axes=(0, 0, None)))(
+        family, T, rows)
+    np.testing.assert_array_equal(np.asarray(via_family), np.asarray(own))
