@@ -1,6 +1,6 @@
 """Evaluate trained checkpoints on seen and unseen target paths and under disturbances.
 
-    python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N]
+    python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N]    (a sweep's folder: all its runs)
         [--trajectories ellipse,s_curve,square,triangle] [--episodes 100]
         [--disturbance 0,5,10,20,40] [--video] [--video-size 640x480] [--out DIR]
 
@@ -38,7 +38,8 @@ class EvalError(ValueError):
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--run", action="append", required=True, help="run folder (repeat to compare runs)")
+    p.add_argument("--run", action="append", required=True,
+                   help="run folder (repeat to compare runs); a sweep's folder stands for all its runs")
     p.add_argument("--step", type=int, default=None, help="checkpoint step (default: the latest)")
     p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle")
     p.add_argument("--episodes", type=int, default=100)
@@ -98,12 +99,43 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     for run in args.run:
         if not os.path.isfile(os.path.join(run, "config.yaml")):
             raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
-        if not os.path.isdir(os.path.join(run, "checkpoints")):
-            raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
     return trajectories, mags, _video_size(args.video_size)
 
 
-def load_run(path: str, step: int | None) -> LoadedRun:
+def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
+    """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
+    runs, named SWEEP/run-NNN. Also, per sweep, its axes and each run's grid settings."""
+    import yaml
+
+    import envs
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.sweep import grid
+
+    runs, sweeps = [], []
+    for path in paths:
+        with open(os.path.join(path, "config.yaml")) as f:
+            raw = yaml.safe_load(f) or {}
+        name = os.path.basename(os.path.normpath(path))
+        if not (raw.get("sweep") or {}).get("axes"):
+            runs.append((name, path))
+            continue
+        cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
+        members = []
+        for i, (settings, _) in enumerate(grid(cfg)):
+            run = os.path.join(path, f"run-{i:03d}")
+            if not os.path.isfile(os.path.join(run, "config.yaml")):
+                raise EvalError(f"--run {path}: the sweep has no {run} yet; finish it first "
+                                f"(python train.py --out {path} --resume)")
+            runs.append((f"{name}/run-{i:03d}", run))
+            members.append({"run": runs[-1][0], "settings": settings})
+        sweeps.append({"sweep": name, "axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
+    for _, run in runs:
+        if not os.path.isdir(os.path.join(run, "checkpoints")):
+            raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
+    return runs, sweeps
+
+
+def load_run(path: str, step: int | None, name: str | None = None) -> LoadedRun:
     """Reads the run's config and only the actor part of its checkpoint."""
     import jax
     import yaml
@@ -115,9 +147,6 @@ def load_run(path: str, step: int | None) -> LoadedRun:
 
     with open(os.path.join(path, "config.yaml")) as f:
         raw = yaml.safe_load(f)
-    if (raw.get("sweep") or {}).get("axes"):
-        raise EvalError(f"--run {path}: is a sweep's root folder; evaluate its runs instead "
-                        f"(--run {os.path.join(path, 'run-000')} ...), listed in {path}/sweep.md")
     raw.pop("sweep", None)
     cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
     ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
@@ -140,7 +169,7 @@ def load_run(path: str, step: int | None) -> LoadedRun:
         ) from None
     _check_shapes(actor, abstract, path, step)
     ckpt.close()
-    name = os.path.basename(os.path.normpath(path))
+    name = name or os.path.basename(os.path.normpath(path))
     # the env, the networks and their matmul precision make the policy's program; the actor's
     # values are its argument
     program_key = repr((cfg.env, trainer.nets, cfg.algo.matmul_precision))
@@ -266,10 +295,38 @@ def write_markdown(result: dict, path: str) -> None:
             cells = [f"{r['robustness'][i]['target_reward_mean']:.3f} ± {r['robustness'][i]['target_reward_std']:.3f}"
                      for r in runs.values()]
             lines.append(f"| {m:g} | " + " | ".join(cells) + " |")
+    if result.get("over_seeds"):
+        mags = [e["magnitude"] for e in next(iter(runs.values()))["robustness"]]
+        lines += over_seeds_markdown(result["over_seeds"], trajs, mags)
     if result.get("videos"):
         lines += ["", "## Videos", ""] + [f"- {v}" for v in result["videos"]]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
+
+
+def _group_label(group: dict) -> str:
+    return group["sweep"] + "".join(f", {k}={v}" for k, v in group["settings"].items())
+
+
+def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[float]) -> list[str]:
+    """The over-seeds groups as the per-run tables are: path by path, then under disturbance."""
+    def cell(g, key):
+        mean, std = g["mean"].get(key), g["std"].get(key)
+        return "-" if mean is None else f"{mean:.3f}" + ("" if std is None else f" ± {std:.3f}")
+
+    lines = ["", "## Over seeds (mean ± sample std over seeds of each run's mean, best first by "
+             f"{trajectories[0]}'s target reward)", "",
+             "| trajectory | sweep, settings | seeds | target reward | lift reward | on-target ratio |", "|---|---|---|---|---|---|"]
+    for t in trajectories:
+        for g in groups:
+            lines.append(f"| {t} | {_group_label(g)} | {', '.join(map(str, g['seeds']))} | "
+                         + " | ".join(cell(g, f"{t}/{k}") for k in OVER_SEEDS) + " |")
+    if mags:
+        lines += ["", "Target reward under disturbance, over seeds:", "",
+                  "| magnitude | " + " | ".join(map(_group_label, groups)) + " |", "|---" * (1 + len(groups)) + "|"]
+        for m in mags:
+            lines.append(f"| {m:g} | " + " | ".join(cell(g, f"disturbance {m:g}/target_reward") for g in groups) + " |")
+    return lines
 
 
 def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
@@ -314,10 +371,46 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
         fig.savefig(files[-1], dpi=110)
         plt.close(fig)
 
+    if result.get("over_seeds"):
+        files.append(plot_over_seeds(result["over_seeds"], trajs, os.path.join(out, "over_seeds.png")))
+
     if any(metrics.values()):
         files.append(os.path.join(out, "learning_curves.png"))
         plot_learning_curves(metrics, files[-1])
     return files
+
+
+def plot_over_seeds(groups: list[dict], trajectories: list[str], path: str) -> str:
+    """Each group's target reward per path (bars: mean, whiskers: sample std over seeds) and
+    under disturbance (mean, band: sample std)."""
+    import matplotlib.pyplot as plt
+
+    fig, (bars, curves) = plt.subplots(1, 2, figsize=(10, 3.6))
+    width = 0.8 / len(groups)
+    for i, g in enumerate(groups):
+        keys = [f"{t}/target_reward" for t in trajectories]
+        mean = [g["mean"][k] for k in keys]
+        std = [g["std"][k] or 0.0 for k in keys]
+        bars.bar(np.arange(len(keys)) + (i - (len(groups) - 1) / 2) * width, mean, width, yerr=std, capsize=3,
+                 label=f"{_group_label(g)} ({len(g['seeds'])} seeds)")
+        kicks = sorted((float(k.split(" ")[1].split("/")[0]), k) for k in g["mean"] if k.startswith("disturbance "))
+        if kicks:
+            m = np.array([x for x, _ in kicks])
+            mu = np.array([g["mean"][k] for _, k in kicks])
+            sd = np.array([g["std"][k] or 0.0 for _, k in kicks])
+            curves.plot(m, mu, marker="o", label=_group_label(g))
+            curves.fill_between(m, mu - sd, mu + sd, alpha=0.2)
+    bars.set_xticks(np.arange(len(trajectories)), trajectories)
+    bars.set_ylabel("normalized target reward")
+    bars.set_title("per path, over seeds", fontsize=9)
+    bars.legend(fontsize=7)
+    curves.set_xlabel("disturbance magnitude")
+    curves.set_title("under disturbance, on the training path, over seeds", fontsize=9)
+    curves.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps: int = 50) -> str:
@@ -356,16 +449,40 @@ def main(argv=None) -> int:
         from cmsac_jax import compile_cache
 
         compile_cache.enable()
-        runs = [load_run(r, args.step) for r in args.run]
+        folders, sweeps = expand_runs(args.run)
+        runs = [load_run(path, args.step, name) for name, path in folders]
         names = [r.name for r in runs]
-        if len(set(names)) != len(names):
-            for i, r in enumerate(runs):
+        for i, r in enumerate(runs):
+            if names.count(r.name) > 1:  # the same folder name twice: told apart by position
                 r.name = f"{i}:{r.name}"
     except EvalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
-                          not args.no_progress)
+                          not args.no_progress, sweeps)
+
+
+def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> list[dict]:
+    """A sweep's runs that differ only in their seed, one group per setting of its other axes:
+    the mean and sample std over seeds of each path's mean target reward, lift reward and
+    on-target ratio, and of the target reward at each disturbance magnitude. Empty without a
+    seed axis of two seeds or more."""
+    from cmsac_jax.sweep import find_seed_axis, over_seeds
+
+    seed_axis = find_seed_axis(sweep["axes"])
+    if seed_axis is None or len(sweep["axes"][seed_axis]) < 2:
+        return []
+    entries = []
+    for member in sweep["runs"]:
+        r = runs[member["run"]]
+        final = {f"{t}/{k}": r["trajectories"][t][f"{k}_mean"] for t in trajectories for k in OVER_SEEDS}
+        final |= {f"disturbance {e['magnitude']:g}/target_reward": e["target_reward_mean"] for e in r["robustness"]}
+        entries.append({"run": member["run"], "settings": member["settings"], "final": final})
+    others = [a for a in sweep["axes"] if a != seed_axis]
+    return [{"sweep": sweep["sweep"], **g} for g in over_seeds(entries, seed_axis, others, f"{trajectories[0]}/target_reward")]
+
+
+OVER_SEEDS = ("target_reward", "lift_reward", "on_target_ratio")  # the per-path values summarized over seeds
 
 
 def evaluation_cells(trajectories: list[str], mags: list[float], trained_on: str) -> list[tuple[str, float]]:
@@ -376,8 +493,9 @@ def evaluation_cells(trajectories: list[str], mags: list[float], trained_on: str
 
 
 def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video: tuple[int, int] | None,
-                   progress=True) -> int:
-    """video: the videos' (width, height), or None for none."""
+                   progress=True, sweeps=()) -> int:
+    """video: the videos' (width, height), or None for none. sweeps: expand_runs' sweeps, whose
+    runs that differ only in their seed are summarized over seeds."""
     from tqdm import tqdm
 
     import envs
@@ -410,7 +528,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
                                         "target_reward_std": float(np.std(tr))})
         for i, t in enumerate(trajectories if video and video_note is None else ()):
             try:
-                path = os.path.join(out, f"{run.name}-{t}.mp4")
+                path = os.path.join(out, f"{run.name.replace('/', '-')}-{t}.mp4")  # a sweep's run: SWEEP-run-NNN
                 write_video(env, per[i]["_states"], path, video)
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
@@ -422,6 +540,9 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     bar.close()
     if video_note:
         result["video_skipped"] = video_note
+    groups = [g for sweep in sweeps for g in evaluation_over_seeds(sweep, result["runs"], trajectories)]
+    if groups:
+        result["over_seeds"] = groups
     with open(os.path.join(out, "eval.json"), "w") as f:
         json.dump(result, f, indent=2)
     write_markdown(result, os.path.join(out, "eval.md"))

@@ -8,6 +8,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
+import yaml
 
 import envs
 import evaluate
@@ -19,16 +20,25 @@ T = 50  # the smoke config's episode length
 
 @pytest.fixture(scope="module")
 def evaluated(smoke_run, tmp_path_factory):
-    """The smoke run and a copy of it without its last checkpoint (another actor, the same config
-    and folder name), side by side."""
+    """The smoke run, a copy of it without its last checkpoint (another actor, the same config
+    and folder name), and a sweep over two seeds made of the two, side by side."""
     run, _ = smoke_run
     earlier = tmp_path_factory.mktemp("earlier") / run.name
     shutil.copytree(run, earlier)
     last = max(int(p) for p in os.listdir(earlier / "checkpoints"))
     shutil.rmtree(earlier / "checkpoints" / str(last))
+    # the folders train.py writes for `--set sweep.seed=[0,1]` (tests/test_sweep.py checks them)
+    sweep = tmp_path_factory.mktemp("sweeps") / "seeds"
+    for i, member in enumerate([run, earlier]):
+        shutil.copytree(member, sweep / f"run-{i:03d}")
+        cfg = yaml.safe_load((member / "config.yaml").read_text())
+        cfg["train"]["seed"] = i
+        (sweep / f"run-{i:03d}" / "config.yaml").write_text(yaml.safe_dump(cfg))
+    cfg["sweep"] = {"axes": {"seed": [0, 1]}}
+    (sweep / "config.yaml").write_text(yaml.safe_dump(cfg))
     out = tmp_path_factory.mktemp("eval") / "first"
-    args = ["--run", str(run), "--run", str(earlier), "--trajectories", "ellipse,square", "--episodes", "6",
-            "--disturbance", "0,10", "--video", "--video-size", "160x120", "--no-progress"]
+    args = ["--run", str(run), "--run", str(earlier), "--run", str(sweep), "--trajectories", "ellipse,square",
+            "--episodes", "6", "--disturbance", "0,10", "--video", "--video-size", "160x120", "--no-progress"]
     (out.parent / "args.json").write_text(json.dumps(args))
     proc = run_cli("evaluate.py", *args, "--out", str(out), check=True)
     return run, out, proc
@@ -41,7 +51,7 @@ def evaluated_args(out) -> list[str]:
 def test_all_outputs_appear_with_their_keys(evaluated):
     run, out, proc = evaluated
     result = json.loads((out / "eval.json").read_text())
-    assert len(result["runs"]) == 2, "two --run flags are compared side by side"
+    assert len(result["runs"]) == 4, "two --run flags and a sweep of two runs, side by side"
     for entry in result["runs"].values():
         assert set(entry["trajectories"]) == {"ellipse", "square"}
         for t in entry["trajectories"].values():
@@ -51,16 +61,47 @@ def test_all_outputs_appear_with_their_keys(evaluated):
             assert t["episodes"] == 6 and 0.0 <= t["target_reward_mean"] <= 1.0
         assert [e["magnitude"] for e in entry["robustness"]] == [0.0, 10.0]
         assert {"magnitude", "target_reward_mean", "target_reward_std"} <= set(entry["robustness"][0])
-    (name0, first), (name1, second) = result["runs"].items()
-    assert (name0, name1) == (f"0:{run.name}", f"1:{run.name}"), "runs of one folder name are told apart"
+    names = list(result["runs"])
+    assert names == [f"0:{run.name}", f"1:{run.name}", "seeds/run-000", "seeds/run-001"], \
+        "runs of one folder name are told apart; a sweep's folder stands for its runs"
+    first, second = result["runs"][names[0]], result["runs"][names[1]]
     assert second["step"] < first["step"]
-    # one program for every trajectory and magnitude, shared by both runs, each on its own actor
-    assert "1 evaluation program for 2 runs" in proc.stdout
+    # one program for every trajectory and magnitude, shared by all runs, each on its own actor
+    assert "1 evaluation program for 4 runs" in proc.stdout
     assert first["trajectories"]["ellipse"] != second["trajectories"]["ellipse"]
+    assert result["runs"]["seeds/run-000"]["trajectories"] == first["trajectories"], "the same checkpoint"
     md = (out / "eval.md").read_text()
     assert "| square |" in md and "Robustness" in md
-    for png in ("on_target_hist.png", "robustness.png", "learning_curves.png"):
+    for png in ("on_target_hist.png", "robustness.png", "learning_curves.png", "over_seeds.png"):
         assert (out / png).stat().st_size > 10_000, png
+
+
+def test_a_sweep_over_seeds_is_summarized_over_its_seeds(evaluated):
+    _, out, _ = evaluated
+    result = json.loads((out / "eval.json").read_text())
+    (group,) = result["over_seeds"]  # one setting of the other axes (there are none)
+    assert group["sweep"] == "seeds" and group["seeds"] == [0, 1] and group["settings"] == {}
+    assert group["runs"] == ["seeds/run-000", "seeds/run-001"]
+    members = [result["runs"][r] for r in group["runs"]]
+    for t in ("ellipse", "square"):
+        values = [m["trajectories"][t]["target_reward_mean"] for m in members]
+        np.testing.assert_allclose(group["mean"][f"{t}/target_reward"], np.mean(values), rtol=1e-12)
+        np.testing.assert_allclose(group["std"][f"{t}/target_reward"], np.std(values, ddof=1), rtol=1e-12)
+    kicked = [m["robustness"][1]["target_reward_mean"] for m in members]
+    np.testing.assert_allclose(group["mean"]["disturbance 10/target_reward"], np.mean(kicked), rtol=1e-12)
+    assert "## Over seeds" in (out / "eval.md").read_text()
+
+
+def test_a_sweep_with_a_missing_run_is_refused_before_any_work(evaluated, tmp_path, capsys):
+    _, out, _ = evaluated
+    sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
+    partial = tmp_path / "seeds"
+    shutil.copytree(sweep, partial)
+    shutil.rmtree(partial / "run-001")
+    assert evaluate.main(["--run", str(partial), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "the sweep has no" in err and "--resume" in err, err
+    assert not (tmp_path / "o").exists()
 
 
 def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
@@ -68,7 +109,7 @@ def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
 
     _, out, _ = evaluated
     videos = sorted(p for p in os.listdir(out) if p.endswith(".mp4"))
-    assert len(videos) == 4, videos  # 2 runs x 2 trajectories
+    assert len(videos) == 8, videos  # 4 runs x 2 trajectories
     frames = iio.imread(out / videos[0])
     assert frames.shape == (T, 120, 160, 3), "one frame per step, at --video-size"
     assert frames.std() > 10, "a blank video"
