@@ -6,9 +6,10 @@
 
 A run's whole evaluation is one compiled, vmapped program: all episodes of every trajectory and
 of every disturbance magnitude at once, the deterministic policy (the actor's mean), and fixed
-evaluation seeds, so two evaluations of the same checkpoint agree exactly. The actor is the
-program's argument: runs with the same env and networks share the program. Normalized rewards are an episode's sum of per-step reward
-divided by T, so steps lost to an early termination count as zero.
+evaluation seeds, so two evaluations of the same checkpoint with the same arguments agree
+exactly. The actor is the program's argument: runs with the same env and actor networks share
+the program. Normalized rewards are an episode's sum of per-step reward divided by T, so steps
+lost to an early termination count as zero.
 """
 
 from __future__ import annotations
@@ -87,13 +88,13 @@ def _video_size(text: str) -> tuple[int, int]:
 def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     import envs
 
-    trajectories = _parse_list(args.trajectories, str, "trajectories")
+    trajectories = list(dict.fromkeys(_parse_list(args.trajectories, str, "trajectories")))  # each once
     bad = [t for t in trajectories if t not in envs.TRAJECTORIES]
     if bad or not trajectories:
         raise EvalError(f"--trajectories: unknown {', '.join(bad) or '(none given)'}; choose from {', '.join(envs.TRAJECTORIES)}")
     if args.episodes <= 0:
         raise EvalError(f"--episodes: must be > 0, got {args.episodes}")
-    mags = _parse_list(args.disturbance, float, "disturbance")
+    mags = list(dict.fromkeys(_parse_list(args.disturbance, float, "disturbance")))
     if any(m < 0 for m in mags):
         raise EvalError(f"--disturbance: magnitudes must be >= 0, got {args.disturbance}")
     for run in args.run:
@@ -104,7 +105,8 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
-    runs, named SWEEP/run-NNN. Also, per sweep, its axes and each run's grid settings."""
+    runs, named SWEEP/run-NNN; a name that comes twice gets its position in front (0:NAME).
+    Also, per sweep, its axes and each run's name and grid settings."""
     import yaml
 
     import envs
@@ -116,6 +118,10 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
         with open(os.path.join(path, "config.yaml")) as f:
             raw = yaml.safe_load(f) or {}
         name = os.path.basename(os.path.normpath(path))
+        parent = os.path.dirname(os.path.normpath(path))
+        if name.startswith("program-") and os.path.isfile(os.path.join(parent, "sweep.json")):
+            raise EvalError(f"--run {path}: holds one program's training state of the sweep {parent}, not runs; "
+                            f"evaluate the sweep (--run {parent}) or its runs ({parent}/run-000 ...)")
         if not (raw.get("sweep") or {}).get("axes"):
             runs.append((name, path))
             continue
@@ -126,12 +132,17 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
             if not os.path.isfile(os.path.join(run, "config.yaml")):
                 raise EvalError(f"--run {path}: the sweep has no {run} yet; finish it first "
                                 f"(python train.py --out {path} --resume)")
+            members.append({"index": len(runs), "settings": settings})
             runs.append((f"{name}/run-{i:03d}", run))
-            members.append({"run": runs[-1][0], "settings": settings})
         sweeps.append({"sweep": name, "axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
     for _, run in runs:
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
+    names = [n for n, _ in runs]
+    runs = [(f"{i}:{n}" if names.count(n) > 1 else n, path) for i, (n, path) in enumerate(runs)]
+    for sweep in sweeps:
+        for member in sweep["runs"]:
+            member["run"] = runs[member.pop("index")][0]
     return runs, sweeps
 
 
@@ -172,7 +183,9 @@ def load_run(path: str, step: int | None, name: str | None = None) -> LoadedRun:
     name = name or os.path.basename(os.path.normpath(path))
     # the env, the networks and their matmul precision make the policy's program; the actor's
     # values are its argument
-    program_key = repr((cfg.env, trainer.nets, cfg.algo.matmul_precision))
+    nets = trainer.nets  # the actor's part only: C-MSAC's and MSAC's actors share their program
+    program_key = repr((cfg.env, nets.num_agents, nets.agent_obs_size, nets.agent_action_size, nets.hidden_sizes,
+                        nets.kernel, cfg.algo.matmul_precision))
     return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy,
                      program_key=program_key)
 
@@ -196,7 +209,8 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
 
     env: a TrayBalance over the cells' families (``envs.make(..., trajectory=(...))``), or over
     the one family they share. Every cell runs the same `episodes` episodes (the same reset
-    keys), so a cell's numbers do not depend on the other cells. policy_fn(params, obs
+    keys), so a cell's numbers do not depend on the other cells (to float rounding: vectorized
+    code may round differently at another number of copies). policy_fn(params, obs
     (copies, obs_size), key) -> actions (copies, action_size); a learned actor is evaluated
     deterministically (it ignores the key). The params are the program's argument, so runs with
     the same env and networks share one traced and compiled program. Magnitudes are in newtons
@@ -325,7 +339,7 @@ def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[
         lines += ["", "Target reward under disturbance, over seeds:", "",
                   "| magnitude | " + " | ".join(map(_group_label, groups)) + " |", "|---" * (1 + len(groups)) + "|"]
         for m in mags:
-            lines.append(f"| {m:g} | " + " | ".join(cell(g, f"disturbance {m:g}/target_reward") for g in groups) + " |")
+            lines.append(f"| {m:g} | " + " | ".join(cell(g, _kicked(m)) for g in groups) + " |")
     return lines
 
 
@@ -451,10 +465,12 @@ def main(argv=None) -> int:
         compile_cache.enable()
         folders, sweeps = expand_runs(args.run)
         runs = [load_run(path, args.step, name) for name, path in folders]
-        names = [r.name for r in runs]
-        for i, r in enumerate(runs):
-            if names.count(r.name) > 1:  # the same folder name twice: told apart by position
-                r.name = f"{i}:{r.name}"
+        for sweep in sweeps:
+            steps = {r.name: r.step for r in runs if r.name in {m["run"] for m in sweep["runs"]}}
+            if len(set(steps.values())) > 1:
+                print(f"note: the runs of {sweep['sweep']} are at different steps "
+                      f"({', '.join(f'{n} {s}' for n, s in steps.items())}); each is evaluated at its own latest "
+                      "checkpoint (--step N picks one step for all)", file=sys.stderr)
     except EvalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -476,13 +492,18 @@ def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> l
     for member in sweep["runs"]:
         r = runs[member["run"]]
         final = {f"{t}/{k}": r["trajectories"][t][f"{k}_mean"] for t in trajectories for k in OVER_SEEDS}
-        final |= {f"disturbance {e['magnitude']:g}/target_reward": e["target_reward_mean"] for e in r["robustness"]}
+        final |= {_kicked(e["magnitude"]): e["target_reward_mean"] for e in r["robustness"]}
         entries.append({"run": member["run"], "settings": member["settings"], "final": final})
     others = [a for a in sweep["axes"] if a != seed_axis]
     return [{"sweep": sweep["sweep"], **g} for g in over_seeds(entries, seed_axis, others, f"{trajectories[0]}/target_reward")]
 
 
 OVER_SEEDS = ("target_reward", "lift_reward", "on_target_ratio")  # the per-path values summarized over seeds
+
+
+def _kicked(magnitude: float) -> str:
+    """The over-seeds key of the target reward at a disturbance magnitude."""
+    return f"disturbance {float(magnitude)!r}/target_reward"
 
 
 def evaluation_cells(trajectories: list[str], mags: list[float], trained_on: str) -> list[tuple[str, float]]:
@@ -508,7 +529,12 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
     video_note = None
     programs = {}  # runs with the same env and networks share one program
 
-    for run in runs:
+    stems = []  # the videos' file names: a sweep's run as SWEEP-run-NNN, a clash with its position in front
+    for i, run in enumerate(runs):
+        stem = run.name.replace("/", "-")
+        stems.append(f"{i}-{stem}" if stem in stems else stem)
+
+    for run, stem in zip(runs, stems):
         trained_on = run.cfg.env.trajectory
         cells = evaluation_cells(trajectories, mags, trained_on)
         key = (run.program_key, tuple(cells))
@@ -528,7 +554,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
                                         "target_reward_std": float(np.std(tr))})
         for i, t in enumerate(trajectories if video and video_note is None else ()):
             try:
-                path = os.path.join(out, f"{run.name.replace('/', '-')}-{t}.mp4")  # a sweep's run: SWEEP-run-NNN
+                path = os.path.join(out, f"{stem}-{t}.mp4")
                 write_video(env, per[i]["_states"], path, video)
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:

@@ -392,6 +392,9 @@ class TrayBalance(Env):
             family = 0
         elif family is None:
             family = jax.random.randint(jax.random.fold_in(rng, 1), (), 0, len(self.trajectories))
+        elif isinstance(family, int) and not 0 <= family < len(self.trajectories):  # a traced one is not checked
+            raise ValueError(f"family={family}: this env's families are 0..{len(self.trajectories) - 1} "
+                             f"({', '.join(self.trajectories)})")
         rng, k_ball, k_path = jax.random.split(rng, 3)
         offset = jax.random.uniform(k_ball, (2,), minval=-1.0, maxval=1.0)
         qpos = self._qpos0.at[7:9].add(self.config.ball_start_noise * offset)

@@ -415,6 +415,8 @@ def test_an_env_over_several_paths_starts_each_episode_as_that_paths_own_env_wou
     assert set(np.asarray(drawn).tolist()) == {0, 1}, "without a family, each episode draws one"
     with pytest.raises(ValueError, match="one path family"):
         envs.make("tray_balance", trajectory="square").reset(keys[0], family=1)
+    with pytest.raises(ValueError, match="families are 0..1"):
+        several.reset(keys[0], family=2)
 
 
 _LARGE_BATCH_SCAN = """

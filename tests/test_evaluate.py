@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 
 import jax
@@ -88,8 +89,28 @@ def test_a_sweep_over_seeds_is_summarized_over_its_seeds(evaluated):
         np.testing.assert_allclose(group["mean"][f"{t}/target_reward"], np.mean(values), rtol=1e-12)
         np.testing.assert_allclose(group["std"][f"{t}/target_reward"], np.std(values, ddof=1), rtol=1e-12)
     kicked = [m["robustness"][1]["target_reward_mean"] for m in members]
-    np.testing.assert_allclose(group["mean"]["disturbance 10/target_reward"], np.mean(kicked), rtol=1e-12)
+    np.testing.assert_allclose(group["mean"]["disturbance 10.0/target_reward"], np.mean(kicked), rtol=1e-12)
     assert "## Over seeds" in (out / "eval.md").read_text()
+
+
+def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated):
+    _, out, _ = evaluated
+    sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
+    runs, sweeps = evaluate.expand_runs([sweep, sweep])
+    assert [n for n, _ in runs] == ["0:seeds/run-000", "1:seeds/run-001", "2:seeds/run-000", "3:seeds/run-001"]
+    assert [[m["run"] for m in s["runs"]] for s in sweeps] == [[n for n, _ in runs[:2]], [n for n, _ in runs[2:]]]
+    assert sweeps[0]["runs"][1]["settings"] == {"seed": 1}
+
+
+def test_a_sweeps_program_folder_is_refused_with_the_sweep_to_evaluate(evaluated, tmp_path):
+    _, out, _ = evaluated
+    sweep = tmp_path / "algos"  # train.py's layout for an algo.name axis: program-* beside run-*
+    shutil.copytree([a for a in evaluated_args(out) if a.endswith("seeds")][0], sweep)
+    (sweep / "sweep.json").write_text("{}")
+    (sweep / "program-cmsac").mkdir()
+    shutil.copy(sweep / "config.yaml", sweep / "program-cmsac" / "config.yaml")
+    with pytest.raises(evaluate.EvalError, match=re.escape(f"evaluate the sweep (--run {sweep})")):
+        evaluate.expand_runs([str(sweep / "program-cmsac")])
 
 
 def test_a_sweep_with_a_missing_run_is_refused_before_any_work(evaluated, tmp_path, capsys):
