@@ -146,8 +146,8 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     return runs, sweeps
 
 
-def load_run(path: str, step: int | None, name: str | None = None) -> LoadedRun:
-    """Reads the run's config and only the actor part of its checkpoint."""
+def load_run(path: str, step: int | None, name: str) -> LoadedRun:
+    """Reads the run's config and only the actor part of its checkpoint (name: expand_runs')."""
     import jax
     import yaml
 
@@ -180,10 +180,9 @@ def load_run(path: str, step: int | None, name: str | None = None) -> LoadedRun:
         ) from None
     _check_shapes(actor, abstract, path, step)
     ckpt.close()
-    name = name or os.path.basename(os.path.normpath(path))
-    # the env, the networks and their matmul precision make the policy's program; the actor's
-    # values are its argument
-    nets = trainer.nets  # the actor's part only: C-MSAC's and MSAC's actors share their program
+    # the env, the actor's networks and their matmul precision make the policy's program (so
+    # C-MSAC's and MSAC's actors share it); the actor's values are its argument
+    nets = trainer.nets
     program_key = repr((cfg.env, nets.num_agents, nets.agent_obs_size, nets.agent_action_size, nets.hidden_sizes,
                         nets.kernel, cfg.algo.matmul_precision))
     return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy,
@@ -386,7 +385,8 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
         plt.close(fig)
 
     if result.get("over_seeds"):
-        files.append(plot_over_seeds(result["over_seeds"], trajs, os.path.join(out, "over_seeds.png")))
+        mags = [e["magnitude"] for e in next(iter(runs.values()))["robustness"]]
+        files.append(plot_over_seeds(result["over_seeds"], trajs, mags, os.path.join(out, "over_seeds.png")))
 
     if any(metrics.values()):
         files.append(os.path.join(out, "learning_curves.png"))
@@ -394,7 +394,7 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
     return files
 
 
-def plot_over_seeds(groups: list[dict], trajectories: list[str], path: str) -> str:
+def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[float], path: str) -> str:
     """Each group's target reward per path (bars: mean, whiskers: sample std over seeds) and
     under disturbance (mean, band: sample std)."""
     import matplotlib.pyplot as plt
@@ -407,11 +407,10 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], path: str) -> s
         std = [g["std"][k] or 0.0 for k in keys]
         bars.bar(np.arange(len(keys)) + (i - (len(groups) - 1) / 2) * width, mean, width, yerr=std, capsize=3,
                  label=f"{_group_label(g)} ({len(g['seeds'])} seeds)")
-        kicks = sorted((float(k.split(" ")[1].split("/")[0]), k) for k in g["mean"] if k.startswith("disturbance "))
-        if kicks:
-            m = np.array([x for x, _ in kicks])
-            mu = np.array([g["mean"][k] for _, k in kicks])
-            sd = np.array([g["std"][k] or 0.0 for _, k in kicks])
+        if mags:
+            m = np.array(sorted(mags))
+            mu = np.array([g["mean"][_kicked(x)] for x in m])
+            sd = np.array([g["std"][_kicked(x)] or 0.0 for x in m])
             curves.plot(m, mu, marker="o", label=_group_label(g))
             curves.fill_between(m, mu - sd, mu + sd, alpha=0.2)
     bars.set_xticks(np.arange(len(trajectories)), trajectories)
@@ -435,7 +434,7 @@ def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps:
 
     from envs.rendering import render_arrays
 
-    ps = states.pipeline_state  # copy 0's states, leaves (T, ...)
+    ps = states.pipeline_state  # one copy's states, leaves (T, ...)
     targets = jax.vmap(env.target_world)(ps)
     frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
                            height=size[1], width=size[0])
@@ -465,8 +464,9 @@ def main(argv=None) -> int:
         compile_cache.enable()
         folders, sweeps = expand_runs(args.run)
         runs = [load_run(path, args.step, name) for name, path in folders]
+        steps_of = {r.name: r.step for r in runs}
         for sweep in sweeps:
-            steps = {r.name: r.step for r in runs if r.name in {m["run"] for m in sweep["runs"]}}
+            steps = {m["run"]: steps_of[m["run"]] for m in sweep["runs"]}
             if len(set(steps.values())) > 1:
                 print(f"note: the runs of {sweep['sweep']} are at different steps "
                       f"({', '.join(f'{n} {s}' for n, s in steps.items())}); each is evaluated at its own latest "
