@@ -66,11 +66,12 @@ def timed(fn, *args, repeats: int = 3):
 
 
 def report(title: str, rows: list[dict], out: str | None, extra: dict | None = None) -> None:
-    cols = list(rows[0])
+    cols = list(dict.fromkeys(c for r in rows for c in r))  # every row's columns, first seen first
+    cell = lambda v: f"{v:>16.4g}" if isinstance(v, float) else f"{'-' if v is None else v!s:>16}"
     print(f"\n{title}  ({machine()['device']})")
     print(" | ".join(f"{c:>16}" for c in cols))
-    for r in rows:
-        print(" | ".join(f"{r[c]:>16.4g}" if isinstance(r[c], float) else f"{r[c]!s:>16}" for c in cols))
+    for r in rows:  # a row without a column (a scan that XLA unrolled has no loop body) prints "-"
+        print(" | ".join(cell(r.get(c)) for c in cols))
     if out:
         os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
         with open(out, "w") as f:
