@@ -44,6 +44,25 @@ def test_count_ops_reports_the_loop_bodys_kernels_and_depth():
     assert counts["scan_depth"] == 3 and counts["scan_dots"] == 1
 
 
+def test_report_prints_rows_whose_columns_differ(tmp_path, capsys):
+    """A variant whose update scan XLA unrolled has no loop body, so its row lacks the scan_* columns:
+    the table shows "-" there and the JSON keeps each row as it came."""
+    saved = os.environ.get("XLA_FLAGS")
+    try:
+        import common  # sets XLA_FLAGS for the GPU graphs: put back, so later tests' subprocesses see the same
+    finally:
+        if saved is None:
+            os.environ.pop("XLA_FLAGS", None)
+        else:
+            os.environ["XLA_FLAGS"] = saved
+    rows = [{"variant": "a", "dots": 20, "scan_depth": 33}, {"variant": "unrolled", "dots": 80}]
+    common.report("ops", rows, str(tmp_path / "out.json"))
+    table = capsys.readouterr().out.splitlines()
+    assert table[-3].split() == ["variant", "|", "dots", "|", "scan_depth"]
+    assert table[-1].split() == ["unrolled", "|", "80", "|", "-"]
+    assert json.loads((tmp_path / "out.json").read_text())["rows"] == rows
+
+
 def _metrics(path, target, lift_crosses_at):
     """A run's metrics.jsonl: J_lift crosses d = 89.4 at `lift_crosses_at`; eval target reward `target`."""
     rows = []
