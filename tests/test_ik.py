@@ -100,7 +100,8 @@ def test_ik_grad_is_finite_and_matches_finite_differences(arms, start_qpos):
 
     h0, eps = 1.0, 1e-2
     grad = jax.jit(jax.grad(loss))(h0)
-    fd = (loss(h0 + eps) - loss(h0 - eps)) / (2 * eps)
+    jloss = jax.jit(loss)  # one compile instead of two eager passes through the kinematics
+    fd = (jloss(h0 + eps) - jloss(h0 - eps)) / (2 * eps)
     assert np.isfinite(grad)
     assert float(grad) == pytest.approx(float(fd), rel=0.05, abs=1e-3)
     # And with respect to the joint angles themselves.
