@@ -44,17 +44,12 @@ def test_count_ops_reports_the_loop_bodys_kernels_and_depth():
     assert counts["scan_depth"] == 3 and counts["scan_dots"] == 1
 
 
-def test_report_prints_rows_whose_columns_differ(tmp_path, capsys):
+def test_report_prints_rows_whose_columns_differ(tmp_path, capsys, monkeypatch):
     """A variant whose update scan XLA unrolled has no loop body, so its row lacks the scan_* columns:
     the table shows "-" there and the JSON keeps each row as it came."""
-    saved = os.environ.get("XLA_FLAGS")
-    try:
-        import common  # sets XLA_FLAGS for the GPU graphs: put back, so later tests' subprocesses see the same
-    finally:
-        if saved is None:
-            os.environ.pop("XLA_FLAGS", None)
-        else:
-            os.environ["XLA_FLAGS"] = saved
+    # importing common sets XLA_FLAGS for the GPU graphs: monkeypatch puts it back after the test
+    monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))
+    import common
     rows = [{"variant": "a", "dots": 20, "scan_depth": 33}, {"variant": "unrolled", "dots": 80}]
     common.report("ops", rows, str(tmp_path / "out.json"))
     table = capsys.readouterr().out.splitlines()
