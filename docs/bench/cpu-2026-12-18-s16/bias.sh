@@ -19,4 +19,4 @@ for flags in "" --xla_gpu_dot_merger_threshold_mb=0; do
       | grep -E "^ +(variant|$code|${code}_previous) " | { [[ $code == head ]] && cat || grep -v "^ *variant"; }
   done
 done
-PYTHONPATH=$PLUG:$PWD python $d/fresh_bias_micro.py fresh stale_bias 2>&1 | grep -v -iE "warp|cuda|absl"
+PYTHONPATH=$PLUG:$PWD python $d/fresh_bias_micro.py fresh stale_bias fresh_barrier 2>&1 | grep -v -iE "warp|cuda|absl"
