@@ -3,14 +3,16 @@ was updated earlier in the same loop body? A small stand-in for one update (8 st
 relu MLPs, batch 512, compiled for an H100 through the CUDA plugin, no autotuning): a gradient step
 on the MLPs, then a gradient to their input through the updated MLPs (what the actor loss does
 through the updated critics). Prints the loop body's kernels, its longest kernel chain and the
-chain's kernels (benchmarks/program_size.py's count).
+chain's kernels (benchmarks/program_size.py's count). It compiles with the dot merger off, as the
+real update's 30-kernel chain does: with it on, XLA joined the two passes' products into one
+where the second pass used the weights from before the step (seen in trial runs, not printed here).
 
   fresh: the second pass on the updated weights and biases (the real update's case);
   stale_bias: the same with the biases from before the step (a different algorithm: only to
               show what keeps the bias add out of the product);
   fresh_barrier: fresh, the updated params passed through jax.lax.optimization_barrier first.
 
-  PYTHONPATH=/tmp/cudaplug:$PWD python docs/bench/cpu-2026-12-18-s16/fresh_bias_micro.py fresh stale_bias
+  PYTHONPATH=/tmp/cudaplug:$PWD python docs/bench/cpu-2026-12-18-s16/fresh_bias_micro.py fresh stale_bias fresh_barrier
 """
 
 import os
