@@ -50,7 +50,7 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]}")
-    p.add_argument("--out", default=None, help="output folder (default: <run>/eval-<step>, or evals/<a>-vs-<b>)")
+    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs)")
     p.add_argument("--no-progress", action="store_true")
     return p.parse_args(argv)
 

@@ -83,6 +83,10 @@ def main(argv=None) -> int:
         from cmsac_jax.runner import prepare_run_dir
 
         prepare_run_dir(out, args.resume)
+        if args.resume:  # a changed learner, env or sweep would not take effect: refuse it now
+            from cmsac_jax.runner import check_resume_config
+
+            check_resume_config(out, cfg)
         from cmsac_jax import compile_cache
 
         compile_cache.enable()

@@ -356,6 +356,13 @@ def validate(cfg: Config) -> None:
 
 def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     """Typed, validated Config from a raw mapping. `env_params_class` checks `env.params`."""
+    sweep = raw.get("sweep")
+    axes = sweep.get("axes") if isinstance(sweep, Mapping) else None
+    for axis, values in axes.items() if isinstance(axes, Mapping) else ():
+        if not isinstance(values, (list, tuple)):  # a sweep over one value is still a list
+            one = "train.seed" if axis == "seed" else axis
+            raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
+                              f"[{values!r}], or set the one value without a sweep ({one}={values!r})")
     cfg = from_dict(Config, raw)
     if env_params_class is not None:
         from_dict(env_params_class, cfg.env.params, "env.params")

@@ -52,6 +52,45 @@ def _to_python(x: Any) -> Any:
     return [_to_python(v) for v in x]
 
 
+# What a resumed run may change: how long it trains, where it runs, and when Python evaluates
+# and checkpoints. Everything else (the learner, its hyperparameters, the env, the sweep's
+# axes) comes back from the checkpoint, so a resume that changed it would train on with the
+# old values while its config.yaml said otherwise.
+RESUME_MAY_CHANGE = (
+    "train.total_env_steps", "train.devices", "train.run_devices", "train.eval_every",
+    "train.eval_episodes", "train.checkpoint_every", "train.keep_checkpoints",
+)
+
+
+def _flatten(tree: Any, prefix: str = "") -> dict[str, Any]:
+    if isinstance(tree, Mapping) and tree:
+        return {k: v for key, sub in tree.items() for k, v in _flatten(sub, f"{prefix}{key}.").items()}
+    return {prefix[:-1]: tree}
+
+
+def check_resume_config(out: str, cfg: config_lib.Config) -> None:
+    """Refuses to resume the run in `out` with a config that differs from its own config.yaml
+    in anything but RESUME_MAY_CHANGE, naming every such key with both values."""
+    import yaml
+
+    path = os.path.join(out, "config.yaml")
+    try:  # through the typed config, so that keys added since the run was written read as their defaults
+        saved = _flatten(yaml.safe_load(config_lib.dump(config_lib.load(path))))
+    except config_lib.ConfigError as e:
+        raise RunError(f"--resume: the run's own {path} does not load ({e}); restore it, or train a new run "
+                       f"with another --out") from None
+    wanted = _flatten(yaml.safe_load(config_lib.dump(cfg)))
+    changed = [k for k in sorted(set(saved) | set(wanted))
+               if k not in RESUME_MAY_CHANGE and saved.get(k, "(unset)") != wanted.get(k, "(unset)")]
+    if changed:
+        lines = "; ".join(f"{k} is {wanted.get(k, '(unset)')!r} here but {saved.get(k, '(unset)')!r} in the run"
+                          for k in changed)
+        raise RunError(
+            f"--resume: {lines} ({path}). A resumed run goes on with its own learner, env and sweep, so "
+            f"this would not take effect; only {', '.join(RESUME_MAY_CHANGE)} may change on --resume. "
+            f"Drop those --set/--config values, or train a new run with another --out")
+
+
 def steps_per_chunk(cfg: config_lib.Config) -> int:
     return cfg.train.chunk_iterations * cfg.train.num_envs
 
@@ -209,6 +248,8 @@ def train_runs(
     check_backend(base_cfg)
     mesh = parallel.make_mesh(base_cfg.train, len(run_cfgs) if batched else None)  # refuses bad layouts first
     prepare_run_dir(out, resume)
+    if resume:
+        check_resume_config(out, base_cfg)
     runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]
     for r in runs:
         os.makedirs(r.out, exist_ok=True)

@@ -74,6 +74,7 @@ def check_sweep(cfg: config_lib.Config) -> None:
             raise ConfigError(
                 f"sweep.{key}: cannot be swept: {why}. Sweepable keys are: "
                 + ", ".join("seed" if s == "train.seed" else s for s in SWEEPABLE)
+                + "; and " + ", ".join(STRUCTURAL) + ", with one program per value"
             )
         if not isinstance(values, (list, tuple)) or len(values) == 0:
             raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
@@ -172,7 +173,7 @@ def _score_key(row: dict) -> str:
 
 def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
                 progress=True, plot=True) -> RunResult:
-    from cmsac_jax.runner import prepare_run_dir
+    from cmsac_jax.runner import check_resume_config, prepare_run_dir
 
     points = grid(cfg)
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
@@ -180,6 +181,8 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     for i, (_, c) in enumerate(points):
         groups.setdefault(tuple(getattr(c.algo, k.split(".")[1]) for k in STRUCTURAL), []).append(i)
     prepare_run_dir(out, resume)
+    if resume:  # before the sweep's own config.yaml is written again
+        check_resume_config(out, cfg)
     if len(groups) > 1:
         os.makedirs(out, exist_ok=True)
         with open(os.path.join(out, "config.yaml"), "w") as f:

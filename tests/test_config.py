@@ -56,6 +56,9 @@ def test_sweep_shorthand_in_yaml(tmp_path):
         ("train.num_envs", "expected KEY=VALUE"),
         ("train.update_unroll=3", "train.update_unroll: must be > 0 and divide train.updates_per_step=1, got 3"),
         ("algo.matmul_precision=fp8", "algo.matmul_precision: 'fp8' is not allowed; choose one of 'default', 'bfloat16'"),
+        ("sweep.seed=3", "sweep.seed: a sweep axis takes a list of values, got 3; write [3], or set the one value "
+                         "without a sweep (train.seed=3)"),
+        ("sweep.algo.tau=0.01", "sweep.algo.tau: a sweep axis takes a list of values, got 0.01; write [0.01]"),
     ],
 )
 def test_bad_values_name_the_key(override, message):

@@ -126,8 +126,9 @@ def test_over_seeds_takes_list_valued_axes():
                                  "algo.critic_update", "env.params.force_scale"])
 def test_sweep_over_a_shape_changing_key_is_refused(key):
     cfg = config_lib.load(None, [f"sweep.{key}=[1,2]"])
-    with pytest.raises(ConfigError, match=f"sweep.{key}: cannot be swept"):
+    with pytest.raises(ConfigError, match=f"sweep.{key}: cannot be swept") as e:
         check_sweep(cfg)
+    assert "Sweepable keys are: seed, algo.actor_lr" in str(e.value) and "and algo.name" in str(e.value)
 
 
 def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():

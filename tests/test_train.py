@@ -80,11 +80,50 @@ def test_resume_skips_a_damaged_checkpoint(smoke_run, tmp_path):
 
 
 def test_resume_with_other_shapes_is_refused(smoke_run, tmp_path):
+    """A config.yaml edited by hand to other shapes: the checkpoint's own shape check refuses it."""
     out = tmp_path / "shapes"
     shutil.copytree(smoke_run[0], out)
-    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", "--set", "algo.hidden_sizes=[16,16]")
+    text = (out / "config.yaml").read_text()
+    hidden = "hidden_sizes:\n  - 32\n  - 32\n"
+    assert hidden in text, text
+    (out / "config.yaml").write_text(text.replace(hidden, "hidden_sizes:\n  - 16\n  - 16\n"))
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress")
     assert proc.returncode == 2
     assert "does not fit this config" in proc.stderr and "checkpoint has float32" in proc.stderr
+
+
+def test_resume_with_a_changed_learner_is_refused_before_anything_is_written(smoke_run, tmp_path):
+    """The hyperparameters come back from the checkpoint, so a changed one would not take effect."""
+    out = tmp_path / "changed"
+    shutil.copytree(smoke_run[0], out)
+    before = {p: (out / p).read_bytes() for p in ("config.yaml", "metrics.jsonl", "summary.json")}
+    proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--resume", "--no-progress",
+                   "--set", "algo.gamma=0.5", "--set", "train.total_env_steps=2400")
+    assert proc.returncode == 2
+    assert "algo.gamma is 0.5 here but 0.99 in the run" in proc.stderr, proc.stderr
+    assert "total_env_steps is" not in proc.stderr  # allowed to change: not named as a problem
+    assert "another --out" in proc.stderr and "compiled" not in proc.stderr
+    assert {p: (out / p).read_bytes() for p in before} == before
+
+
+def test_resume_may_change_only_the_length_devices_and_schedule(smoke_run):
+    import dataclasses
+
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.runner import RESUME_MAY_CHANGE, RunError, check_resume_config
+
+    out = str(smoke_run[0])
+    cfg = config_lib.load(os.path.join(out, "config.yaml"))
+    check_resume_config(out, cfg)
+    longer = dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, total_env_steps=10 ** 6, devices=1,
+                                                                eval_every=123, checkpoint_every=456))
+    check_resume_config(out, longer)
+    assert "train.total_env_steps" in RESUME_MAY_CHANGE and "train.seed" not in RESUME_MAY_CHANGE
+    for section, change in [("algo", {"actor_lr": 1.0}), ("train", {"seed": 7}), ("env", {"trajectory": "square"}),
+                            ("sweep", {"axes": {"seed": (0, 1)}})]:
+        changed = dataclasses.replace(cfg, **{section: dataclasses.replace(getattr(cfg, section), **change)})
+        with pytest.raises(RunError, match=f"{section}\\.{next(iter(change))}"):
+            check_resume_config(out, changed)
 
 
 @pytest.mark.parametrize(
