@@ -83,7 +83,7 @@ def main(argv=None) -> int:
         from cmsac_jax.runner import prepare_run_dir
 
         prepare_run_dir(out, args.resume)
-        if args.resume:  # a changed learner, env or sweep would not take effect: refuse it now
+        if args.resume and not cfg.sweep.axes:  # a changed learner or env would not take effect (sweeps: train_sweep)
             from cmsac_jax.runner import check_resume_config
 
             check_resume_config(out, cfg)

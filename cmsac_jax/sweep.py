@@ -181,7 +181,7 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     for i, (_, c) in enumerate(points):
         groups.setdefault(tuple(getattr(c.algo, k.split(".")[1]) for k in STRUCTURAL), []).append(i)
     prepare_run_dir(out, resume)
-    if resume:  # before the sweep's own config.yaml is written again
+    if resume and len(groups) > 1:  # before the sweep's own config.yaml is written again (one program: train_runs)
         check_resume_config(out, cfg)
     if len(groups) > 1:
         os.makedirs(out, exist_ok=True)

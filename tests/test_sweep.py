@@ -8,7 +8,7 @@ import pytest
 
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
-from cmsac_jax.runner import train_run
+from cmsac_jax.runner import RunError, train_run
 from cmsac_jax.sweep import check_sweep, find_seed_axis, grid, over_seeds, plan_memory, sweep_markdown, train_sweep
 from cmsac_jax.toy import ToyLiftTilt
 from cmsac_jax.training import Hyperparams, make_trainer
@@ -148,6 +148,12 @@ def test_sweep_resume_continues_the_whole_sweep(sweep_result, tmp_path):
     out = tmp_path / "resumed"
     half = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}", "train.total_env_steps=320"])
     train_sweep(half, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
+    before = {p: p.read_bytes() for p in sorted(out.rglob("*.*")) if p.suffix in (".yaml", ".json", ".jsonl")}
+    other_axis = config_lib.load(None, TINY + ["sweep.algo.actor_lr=[0.001,0.005]", "train.total_env_steps=640"])
+    with pytest.raises(RunError, match=r"sweep\.axes\.algo\.actor_lr is \[0\.001, 0\.005\] here but"):
+        train_sweep(other_axis, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                    progress=False, plot=False)
+    assert {p: p.read_bytes() for p in before} == before  # refused before anything was written
     resumed = train_sweep(cfg_full, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
                           progress=False, plot=False)
     for a, b in zip(jax.tree.leaves(resumed.state), jax.tree.leaves(full.state)):
