@@ -1,4 +1,4 @@
-"""Learning curves of runs side by side, to check that a speed change did not change learning.
+r"""Learning curves of runs side by side, to check that a speed change did not change learning.
 
 Reads each run's metrics.jsonl (a run folder, or the file itself) and prints, per run: the env
 step where J_lift first reached its threshold d, the share of phase-1 updates after
@@ -18,13 +18,14 @@ to their highest value at each evaluation.
 
 from __future__ import annotations
 
-import argparse
 import glob
 import json
 import os
 import sys
 
 import numpy as np
+
+import cli
 
 EVAL_KEYS = ("eval/target_reward", "eval/lift_reward", "eval/on_target_ratio", "eval/episode_length")
 
@@ -135,7 +136,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("runs", nargs="+", help="NAME=PATH: a run folder or its metrics.jsonl; for a group of runs, "
                     "PATH,PATH,... or a quoted glob")
     ap.add_argument("--last", type=int, default=5, help="evaluations averaged at the end")

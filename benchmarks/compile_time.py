@@ -19,6 +19,8 @@ import sys
 import tempfile
 import time
 
+import cli
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 MODES = ("sequential", "concurrent", "cold", "warm")
 
@@ -55,7 +57,7 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None) -> dict:
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--modes", default=",".join(MODES))

@@ -1,4 +1,4 @@
-"""Control steps per second of the tray scene: plain MJX vs the full env.
+r"""Control steps per second of the tray scene: plain MJX vs the full env.
 
 (a) ``mjx_step``: ``mjx.step`` of the env's physics model, n_substeps per
     control step, a constant hover force, nothing else.
@@ -15,7 +15,6 @@ batch, timed with ``block_until_ready`` after a warm-up call, in one process.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import platform
@@ -33,6 +32,8 @@ import jax.numpy as jnp  # noqa: E402
 from mujoco import mjx  # noqa: E402
 
 import envs  # noqa: E402
+
+import cli
 
 
 def hover(env) -> jax.Array:
@@ -105,7 +106,7 @@ def measure(make, env, batch, steps):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = cli.parser(__doc__)
     ap.add_argument("--batch-sizes", default="64,1024,16384")
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--trajectory", default="ellipse")

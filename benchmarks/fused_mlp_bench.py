@@ -12,12 +12,12 @@ Passes (batch 512, 256-256 networks of the paper config):
 
 from __future__ import annotations
 
-import argparse
 import itertools
 
 import jax
 import jax.numpy as jnp
 
+import cli
 from common import report, scan_repeats, timed
 
 PASSES = {  # name: (networks, input groups, rows, layer widths, what is differentiated)
@@ -44,7 +44,7 @@ def make_body(fn, wrt):
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--repeats", type=int, default=200)
     ap.add_argument("--passes", default=",".join(PASSES))
     ap.add_argument("--tiles", default="0,16,32,64", help="rows per program; 0: fused_mlp's choice")

@@ -1,4 +1,4 @@
-"""Which device kernels one part of the training iteration launches, and how long each takes.
+r"""Which device kernels one part of the training iteration launches, and how long each takes.
 
 Traces `--repeats` repeats of a part inside one compiled scan with `jax.profiler`, reads the
 trace back (`jax.profiler.ProfileData`) and groups the device events by kernel name:
@@ -15,7 +15,6 @@ are the CUDA kernels (and copies) of the device plane; on a CPU, the XLA thunks.
 
 from __future__ import annotations
 
-import argparse
 import collections
 import glob
 import os
@@ -24,6 +23,7 @@ import tempfile
 import jax
 import jax.numpy as jnp
 
+import cli
 from common import report, scan_repeats, trainer_for
 
 
@@ -53,7 +53,7 @@ def device_events(trace_dir: str):
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--part", choices=("updates", "env_step"), default="updates")
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])

@@ -1,4 +1,4 @@
-"""Scaling of the real training loop over 1, 2 and 4 devices (cmsac_jax/parallel.py layouts).
+r"""Scaling of the real training loop over 1, 2 and 4 devices (cmsac_jax/parallel.py layouts).
 
 Two rows per device count D, each timing the same number of chunks after a compiling call:
 
@@ -20,13 +20,14 @@ A quick check of the code path on CPU virtual devices (not a speed figure: they 
 
 from __future__ import annotations
 
-import argparse
 import os
 import time
 
+import cli
+
 
 def parse_args():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--devices", default="1,2,4")

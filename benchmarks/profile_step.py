@@ -1,4 +1,4 @@
-"""Where one training iteration's time goes, at the sizes of a real config.
+r"""Where one training iteration's time goes, at the sizes of a real config.
 
 Each part of `training.iteration` is compiled on its own as a `lax.scan` of `--iterations`
 repeats at the config's sizes (num_envs copies, G updates of batch_size, the real buffer
@@ -22,12 +22,12 @@ one program saves or costs.
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import jax
 import jax.numpy as jnp
 
+import cli
 from common import report, scan_repeats, trainer_for
 
 
@@ -44,7 +44,7 @@ def timed_scan(body, carry, iterations: int) -> float:
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--iterations", type=int, default=50)

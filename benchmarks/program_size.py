@@ -1,4 +1,4 @@
-"""How big XLA makes one gradient update: matrix products and fusions (kernels, on a GPU) in the
+r"""How big XLA makes one gradient update: matrix products and fusions (kernels, on a GPU) in the
 compiled program of one iteration's updates (G = 4), in all and inside the update scan's loop
 body (what every update runs), per variant of the learner. A proxy that needs no timing: on a
 GPU the update is bound by its number of small kernels, not by arithmetic.
@@ -11,12 +11,13 @@ Each --variant is NAME or NAME:key=value,key=value (config keys with --set synta
 
 from __future__ import annotations
 
-import argparse
 import gzip
 import os
 import re
 
 import jax
+
+import cli
 
 
 def _computations(hlo: str) -> dict[str, list[str]]:
@@ -129,7 +130,7 @@ def _gpu_target_device(path: str):
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--variant", action="append", default=None,

@@ -1,4 +1,4 @@
-"""Where a finished run's wall-clock time went, from its metrics.jsonl (and paper_run.sh's
+r"""Where a finished run's wall-clock time went, from its metrics.jsonl (and paper_run.sh's
 timing.json): compilation, the chunks at a plain chunk's median, what the chunks with an
 evaluation or after a checkpoint took beyond that median, and the process time outside the
 chunk loop (imports, scene, compilation, init, the step-0 evaluation, the last checkpoint).
@@ -21,7 +21,6 @@ train.checkpoint_every from config.yaml; given a metrics file, pass the other tw
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 
@@ -29,6 +28,8 @@ import numpy as np
 import yaml
 
 from compare_runs import read
+
+import cli
 
 
 def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None,
@@ -72,7 +73,7 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("run", help="a run folder, or its metrics.jsonl")
     ap.add_argument("--timing", default=None,
                     help="paper_run.sh's timing.json (for the time outside the loop; default: the run folder's)")

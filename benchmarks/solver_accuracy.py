@@ -17,17 +17,17 @@ the edge margin) all along in the reference:
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import jax
 import jax.numpy as jnp
 
+import cli
 from common import report
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--settings", default="4/8,3/6,2/4,2/3,1/4", help="iterations/ls_iterations, comma-separated")
     ap.add_argument("--ref", default="50/50")
     ap.add_argument("--copies", type=int, default=256)

@@ -1,4 +1,4 @@
-"""Wall time of 1, 4 and 16 runs of one config trained in one vmapped program.
+r"""Wall time of 1, 4 and 16 runs of one config trained in one vmapped program.
 
 Each row times the same number of chunks (after a compiling call) for R runs with different
 seeds; the target on a GPU is that 16 runs take at most 4x as long as 1.
@@ -9,17 +9,17 @@ seeds; the target on a GPU is that 16 runs take at most 4x as long as 1.
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import jax
 import numpy as np
 
+import cli
 from common import report, trainer_for
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--runs", default="1,4,16")

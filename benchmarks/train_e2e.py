@@ -1,4 +1,4 @@
-"""The real training loop end to end: compile time, then env steps/s and updates/s per chunk;
+r"""The real training loop end to end: compile time, then env steps/s and updates/s per chunk;
 with --evals N, also the in-training evaluation (train.eval_episodes episodes), compiled, then
 timed N times.
 
@@ -8,16 +8,16 @@ timed N times.
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import jax
 
+import cli
 from common import report, timed, trainer_for
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--chunks", type=int, default=3, help="timed chunks after the compiling one")

@@ -1,4 +1,4 @@
-"""Gradient updates per second of the C-MSAC learner inside a compiled loop (no env stepping).
+r"""Gradient updates per second of the C-MSAC learner inside a compiled loop (no env stepping).
 
 One update = both agents' actors, every phase's twin critics, temperatures and targets, with
 phase selection and the J_k estimate, on a batch sampled from a full replay buffer. Agents and
@@ -10,16 +10,16 @@ phases are vmapped axes of one parameter pytree.
 
 from __future__ import annotations
 
-import argparse
 
 import jax
 import jax.numpy as jnp
 
+import cli
 from common import load_config, make_env, report, timed
 
 
 def main():
-    ap = argparse.ArgumentParser()
+    ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--batch-sizes", default="256,512")

@@ -111,3 +111,31 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
             "two": [compare_runs.read(str(tmp_path / f"run-00{i}")) for i in (1, 2)]}
     compare_runs.plot(runs, str(tmp_path / "curves.png"), "t")
     assert (tmp_path / "curves.png").stat().st_size > 0
+
+
+def test_every_benchmark_script_explains_itself_and_its_defaults():
+    """`--help` prints the script's docstring and each option's default (several default to GPU sizes)."""
+    import glob
+    import subprocess
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    scripts = sorted(p for p in glob.glob(os.path.join(root, "benchmarks", "*.py"))
+                     if os.path.basename(p) not in ("common.py", "cli.py"))
+    # one process for all of them (jax imports once): each script's main() under runpy, --help exits 0
+    code = ("import contextlib, io, json, runpy, sys\nout = {}\n"
+            "for path in sys.argv[1:]:\n"
+            "    sys.argv = [path, '--help']; buf = io.StringIO()\n"
+            "    try:\n"
+            "        with contextlib.redirect_stdout(buf): runpy.run_path(path, run_name='__main__')\n"
+            "    except SystemExit as e: out[path] = (e.code, buf.getvalue())\n"
+            "print(json.dumps(out))\n")
+    proc = subprocess.run([sys.executable, "-c", code, *scripts], capture_output=True, text=True, cwd=root,
+                          env={**os.environ, "PYTHONPATH": os.path.join(root, "benchmarks") + os.pathsep + root})
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    helps = json.loads(proc.stdout.splitlines()[-1])
+    assert sorted(helps) == scripts
+    for path, (rc, text) in helps.items():
+        with open(path) as f:
+            first = f.read().split("\n", 1)[0].lstrip('r"')
+        assert rc in (0, None) and first in text, (path, text[:300])
+        assert "(default: " in text, path
