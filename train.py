@@ -109,7 +109,9 @@ def main(argv=None) -> int:
         return 2
     final = result.summary.get("final", {})
     shown = {k: final[k] for k in sorted(final) if k in TRAY_ALIASES or k.startswith("eval/return")}
-    print(f"done: {out}  " + "  ".join(f"{k}={v:.4g}" for k, v in shown.items() if v is not None))
+    sweep = result.summary.get("sweep")
+    where = f"{out} (best of {sweep['num_runs']} by {sweep['sorted_by']}: {sweep['runs'][0]['run']})" if sweep else out
+    print(f"done: {where}  " + "  ".join(f"{k}={v:.4g}" for k, v in shown.items() if v is not None))
     return 0
 
 
