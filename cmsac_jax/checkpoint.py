@@ -87,7 +87,9 @@ class Checkpointer:
     def __init__(self, directory: str, max_to_keep: int | None = 3, read_only: bool = False):
         self.directory = os.path.abspath(directory)
         options = ocp.CheckpointManagerOptions(
-            max_to_keep=max_to_keep,
+            # read-only: none of the saving options, which orbax would otherwise reset with a warning each
+            max_to_keep=None if read_only else max_to_keep,
+            save_interval_steps=0 if read_only else 1,
             enable_async_checkpointing=not read_only,
             cleanup_tmp_directories=not read_only,  # what a process killed mid-save left behind
             create=not read_only,
