@@ -72,7 +72,8 @@ def summary(rows: list[dict], last: int, after_steps: float) -> dict:
             if r["env_steps"] > after_steps and r.get("phase_fraction/phase1") is not None]
     tail = evaluations(rows)[-last:]
     out = {"J_lift_reaches_d_at": crossed[0] if crossed else None,
-           "phase1_share_after": float(np.mean(late)) if late else None}
+           "phase1_share_after": float(np.mean(late)) if late else None,
+           "evaluations_averaged": len(tail)}  # fewer than --last when the run has fewer evaluations
     out.update({f"last{last}_mean/{k}": float(np.mean([r[k] for r in tail])) for k in EVAL_KEYS})
     return out
 
@@ -81,10 +82,11 @@ def group_summary(members: list[dict]) -> dict:
     """Mean and sample standard deviation over a group's per-run summaries; how many runs reached d."""
     reached = [m["J_lift_reaches_d_at"] for m in members if m["J_lift_reaches_d_at"] is not None]
     out = {"runs": len(members), "runs_reaching_d": len(reached),
-           "J_lift_reaches_d_at_mean": float(np.mean(reached)) if reached else None}
+           "J_lift_reaches_d_at_mean": float(np.mean(reached)) if reached else None,
+           "evaluations_averaged": min(m["evaluations_averaged"] for m in members)}
     for k in members[0]:
         values = [m[k] for m in members if m[k] is not None]
-        if k != "J_lift_reaches_d_at" and values:
+        if k not in ("J_lift_reaches_d_at", "evaluations_averaged") and values:
             out[f"{k} mean"] = float(np.mean(values))
             out[f"{k} std"] = float(np.std(values, ddof=1)) if len(values) > 1 else None  # sample std
     return out

@@ -89,6 +89,9 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     assert group["runs"] == 3 and group["runs_reaching_d"] == 2
     assert group["J_lift_reaches_d_at_mean"] == 4_000_000
     assert compare_runs.group_summary(members[:1])["last2_mean/eval/target_reward std"] is None
+    assert group["evaluations_averaged"] == 2
+    # asked for more evaluations than a run has: it says how many it averaged
+    assert compare_runs.summary(compare_runs.read(paths[0]), last=50, after_steps=4e6)["evaluations_averaged"] == 8
     with pytest.raises(SystemExit, match="matches no run"):
         compare_runs.expand(str(tmp_path / "run-9*"))
     for not_a_run in ("run-007", "program-cmsac", "sweep.json"):
