@@ -27,9 +27,8 @@ import os
 import numpy as np
 import yaml
 
-from compare_runs import read
-
 import cli
+from compare_runs import read
 
 
 def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | None = None,

@@ -10,7 +10,6 @@ phases are vmapped axes of one parameter pytree.
 
 from __future__ import annotations
 
-
 import jax
 import jax.numpy as jnp
 

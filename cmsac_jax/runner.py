@@ -71,19 +71,18 @@ def _flatten(tree: Any, prefix: str = "") -> dict[str, Any]:
 def check_resume_config(out: str, cfg: config_lib.Config) -> None:
     """Refuses to resume the run in `out` with a config that differs from its own config.yaml
     in anything but RESUME_MAY_CHANGE, naming every such key with both values."""
-    import yaml
-
     path = os.path.join(out, "config.yaml")
     try:  # through the typed config, so that keys added since the run was written read as their defaults
-        saved = _flatten(yaml.safe_load(config_lib.dump(config_lib.load(path))))
+        saved = _flatten(config_lib.to_dict(config_lib.load(path)))
     except config_lib.ConfigError as e:
         raise RunError(f"--resume: the run's own {path} does not load ({e}); restore it, or train a new run "
                        f"with another --out") from None
-    wanted = _flatten(yaml.safe_load(config_lib.dump(cfg)))
+    wanted = _flatten(config_lib.to_dict(cfg))
+    unset = "(unset)"
     changed = [k for k in sorted(set(saved) | set(wanted))
-               if k not in RESUME_MAY_CHANGE and saved.get(k, "(unset)") != wanted.get(k, "(unset)")]
+               if k not in RESUME_MAY_CHANGE and saved.get(k, unset) != wanted.get(k, unset)]
     if changed:
-        lines = "; ".join(f"{k} is {wanted.get(k, '(unset)')!r} here but {saved.get(k, '(unset)')!r} in the run"
+        lines = "; ".join(f"{k} is {wanted.get(k, unset)!r} here but {saved.get(k, unset)!r} in the run"
                           for k in changed)
         raise RunError(
             f"--resume: {lines} ({path}). A resumed run goes on with its own learner, env and sweep, so "

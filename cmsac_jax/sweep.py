@@ -76,7 +76,7 @@ def check_sweep(cfg: config_lib.Config) -> None:
                 + ", ".join("seed" if s == "train.seed" else s for s in SWEEPABLE)
                 + "; and " + ", ".join(STRUCTURAL) + ", with one program per value"
             )
-        if not isinstance(values, (list, tuple)) or len(values) == 0:
+        if len(values) == 0:  # a value that is not a list is refused when the config is built
             raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
 
 
