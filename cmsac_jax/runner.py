@@ -294,6 +294,8 @@ def train_runs(
             wall_offset = float(meta.get("wall_s", 0.0))
             for r in runs:
                 r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
+            if start_chunk >= num_chunks(base_cfg):
+                return _already_trained(out, runs, state, int(meta["step"]), base_cfg, plot)
             print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
     with open(os.path.join(out, "config.yaml"), "w") as f:
         f.write(config_lib.dump(base_cfg))
@@ -379,15 +381,36 @@ def train_runs(
         bar.close()
         _close_all(checkpointers, raise_first=finished)  # after a loop error, that error is the one to see
 
+    summaries = [_write_summary(r, compile_s, plot) for r in runs]
+    return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
+
+
+def _write_summary(r: Run, compile_s: float | None, plot: bool) -> dict:
+    """summary.json (and the learning curve) of a run from its metrics rows."""
+    # the XLA flags the programs ran under (gpu_graphs), so timings of two runs can be compared
+    s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
+    with open(os.path.join(r.out, "summary.json"), "w") as f:
+        json.dump(s, f, indent=2)
+    if plot:
+        plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
+    return s
+
+
+def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,
+                     plot: bool) -> RunResult:
+    """A resume of a run whose latest checkpoint is at or past train.total_env_steps: nothing is
+    compiled and no file is rewritten. Only a summary.json that a kill after the last save left
+    unwritten is written now (its compile_s is then unknown)."""
+    print(f"{out} has already trained to env step {step} (train.total_env_steps={cfg.train.total_env_steps}); "
+          f"nothing to do: raise train.total_env_steps (--set train.total_env_steps=N) to train on", file=sys.stderr)
     summaries = []
     for r in runs:
-        # the XLA flags the programs ran under (gpu_graphs), so timings of two runs can be compared
-        s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
-        summaries.append(s)
-        with open(os.path.join(r.out, "summary.json"), "w") as f:
-            json.dump(s, f, indent=2)
-        if plot:
-            plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
+        path = os.path.join(r.out, "summary.json")
+        if os.path.isfile(path):
+            with open(path) as f:
+                summaries.append(json.load(f))
+        else:
+            summaries.append(_write_summary(r, None, plot))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 

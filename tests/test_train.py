@@ -79,6 +79,27 @@ def test_resume_skips_a_damaged_checkpoint(smoke_run, tmp_path):
     assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
 
 
+def test_resume_of_a_finished_run_compiles_and_rewrites_nothing(smoke_run, tmp_path):
+    out = tmp_path / "finished"
+    shutil.copytree(smoke_run[0], out)
+    names = ("config.yaml", "metrics.jsonl", "summary.json", "learning_curve.png")
+    before = {p: (out / p).read_bytes() for p in names}
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
+    assert "already trained to env step 1600" in proc.stderr and "train.total_env_steps" in proc.stderr
+    assert "compiled" not in proc.stderr and "done:" in proc.stdout
+    assert {p: (out / p).read_bytes() for p in names} == before
+    # killed after its last checkpoint, before summary.json; resumed with a shorter length, which trains nothing
+    (out / "summary.json").unlink()
+    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", "--set", "train.total_env_steps=800",
+                   check=True)
+    assert "already trained to env step 1600 (train.total_env_steps=800)" in proc.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["env_steps"] == 1600 and summary["compile_s"] is None
+    assert summary["final"] == json.loads(before["summary.json"])["final"]
+    assert {p: (out / p).read_bytes() for p in ("config.yaml", "metrics.jsonl")} == {
+        p: before[p] for p in ("config.yaml", "metrics.jsonl")}
+
+
 def test_resume_with_other_shapes_is_refused(smoke_run, tmp_path):
     """A config.yaml edited by hand to other shapes: the checkpoint's own shape check refuses it."""
     out = tmp_path / "shapes"
