@@ -438,6 +438,10 @@ def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps:
     targets = jax.vmap(env.target_world)(ps)
     frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
                            height=size[1], width=size[0])
+    # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
+    # this multithreaded JAX process the unsafe way (JAX warns of deadlocks); without it,
+    # subprocess spawns ffmpeg directly, and Ctrl-C stops ffmpeg along with the evaluation.
+    os.environ.setdefault("IMAGEIO_FFMPEG_NO_PREVENT_SIGINT", "1")
     with imageio.get_writer(path, fps=fps, codec="libx264", quality=7, macro_block_size=8) as w:
         for fr in frames:
             w.append_data(fr)

@@ -128,7 +128,8 @@ def test_a_sweep_with_a_missing_run_is_refused_before_any_work(evaluated, tmp_pa
 def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
     import imageio.v3 as iio
 
-    _, out, _ = evaluated
+    _, out, proc = evaluated
+    assert "os.fork()" not in proc.stderr, "ffmpeg started by forking the JAX process"
     videos = sorted(p for p in os.listdir(out) if p.endswith(".mp4"))
     assert len(videos) == 8, videos  # 4 runs x 2 trajectories
     frames = iio.imread(out / videos[0])
