@@ -363,11 +363,33 @@ def build(raw: Mapping, env_params_class: type | None = None) -> Config:
             one = "train.seed" if axis == "seed" else axis
             raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
                               f"[{values!r}], or set the one value without a sweep ({one}={values!r})")
+    if isinstance(axes, Mapping):
+        raw = dict(raw, sweep=dict(sweep, axes={a: _typed_or_raw(a, v) for a, v in axes.items()}))
     cfg = from_dict(Config, raw)
     if env_params_class is not None:
         from_dict(env_params_class, cfg.env.params, "env.params")
     validate(cfg)
     return cfg
+
+
+def typed_axis(axis: str, values: Any) -> list:
+    """An axis's values typed as the key they set (YAML reads `1e-3` as a string), so sweep.json
+    and the run folders record numbers. A key that is not a config field is left as it is."""
+    section, _, name = ("train.seed" if axis == "seed" else axis).partition(".")
+    cls = typing.get_type_hints(Config).get(section)
+    hints = typing.get_type_hints(cls) if dataclasses.is_dataclass(cls) else {}
+    if name not in hints:
+        return list(values)
+    return [convert(hints[name], v, f"sweep.{axis}[{i}]") for i, v in enumerate(values)]
+
+
+def _typed_or_raw(axis: str, values: Any) -> list:
+    # A value of the wrong type is refused by sweep.check_sweep, after it refuses a key that
+    # cannot be swept at all (which is the first thing to fix).
+    try:
+        return typed_axis(axis, values)
+    except ConfigError:
+        return list(values)
 
 
 def load(path: str | None, overrides: list[str] = (), env_params_class: type | None = None) -> Config:

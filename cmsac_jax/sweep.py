@@ -78,6 +78,7 @@ def check_sweep(cfg: config_lib.Config) -> None:
             )
         if len(values) == 0:  # a value that is not a list is refused when the config is built
             raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
+        config_lib.typed_axis(key, values)  # names the first value of the wrong type
 
 
 def _replace(cfg: config_lib.Config, key: str, value: Any) -> config_lib.Config:

@@ -3,6 +3,7 @@
 import os
 
 import pytest
+import yaml
 
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
@@ -37,6 +38,13 @@ def test_sweep_shorthand_in_yaml(tmp_path):
     p.write_text("sweep:\n  seed: [0, 1]\n  algo.tau: [0.01, 0.005]\n")
     cfg = config_lib.load(str(p))
     assert cfg.sweep.axes == {"seed": (0, 1), "algo.tau": (0.01, 0.005)}
+
+
+def test_sweep_values_are_typed_as_their_keys():
+    """YAML reads `1e-3` as a string; the axis holds the number, so sweep.json and config.yaml do too."""
+    cfg = config_lib.load(None, ["sweep.algo.actor_lr=[1e-3,3e-4]", "sweep.seed=[0,1]"])
+    assert cfg.sweep.axes == {"algo.actor_lr": (0.001, 0.0003), "seed": (0, 1)}
+    assert yaml.safe_load(config_lib.dump(cfg))["sweep"]["axes"]["algo.actor_lr"] == [0.001, 0.0003]
 
 
 @pytest.mark.parametrize(

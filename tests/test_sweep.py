@@ -131,6 +131,18 @@ def test_sweep_over_a_shape_changing_key_is_refused(key):
     assert "Sweepable keys are: seed, algo.actor_lr" in str(e.value) and "and algo.name" in str(e.value)
 
 
+@pytest.mark.parametrize("override, message", [
+    ("sweep.algo.actor_lr=[1e-3,fast]", "sweep.algo.actor_lr[1]: expected a number, got 'fast'"),
+    ("sweep.seed=[0,1.5]", "sweep.seed[1]: expected an integer, got 1.5"),
+    ("sweep.algo.name=[cmsac,ppo]", "sweep.algo.name[1]: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
+])
+def test_sweep_value_of_the_wrong_type_is_named(override, message):
+    cfg = config_lib.load(None, [override])
+    with pytest.raises(ConfigError) as e:
+        check_sweep(cfg)
+    assert message in str(e.value)
+
+
 def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():
     cfg = config_lib.load(None, TINY)
     trainer = make_trainer(cfg, ToyLiftTilt())
