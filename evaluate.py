@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import sys
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -107,31 +108,26 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
     runs, named SWEEP/run-NNN; a name that comes twice gets its position in front (0:NAME).
     Also, per sweep, its axes and each run's name and grid settings."""
-    import yaml
-
-    import envs
-    from cmsac_jax import config as config_lib
     from cmsac_jax.sweep import grid
 
     runs, sweeps = [], []
     for path in paths:
-        with open(os.path.join(path, "config.yaml")) as f:
-            raw = yaml.safe_load(f) or {}
+        raw, cfg = read_run_config(path)
         name = os.path.basename(os.path.normpath(path))
         parent = os.path.dirname(os.path.normpath(path))
         if name.startswith("program-") and os.path.isfile(os.path.join(parent, "sweep.json")):
             raise EvalError(f"--run {path}: holds one program's training state of the sweep {parent}, not runs; "
                             f"evaluate the sweep (--run {parent}) or its runs ({parent}/run-000 ...)")
-        if not (raw.get("sweep") or {}).get("axes"):
+        if not cfg.sweep.axes:
             runs.append((name, path))
             continue
-        cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
         members = []
         for i, (settings, _) in enumerate(grid(cfg)):
             run = os.path.join(path, f"run-{i:03d}")
             if not os.path.isfile(os.path.join(run, "config.yaml")):
-                raise EvalError(f"--run {path}: the sweep has no {run} yet; finish it first "
-                                f"(python train.py --out {path} --resume)")
+                raise EvalError(f"--run {path}: the sweep has no {run}; if it has not trained that run yet, "
+                                f"finish it first (python train.py --out {path} --resume). A run folder removed "
+                                f"from a finished sweep cannot be rebuilt: evaluate its other runs by name")
             members.append({"index": len(runs), "settings": settings})
             runs.append((f"{name}/run-{i:03d}", run))
         sweeps.append({"sweep": name, "axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
@@ -146,20 +142,35 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     return runs, sweeps
 
 
-def load_run(path: str, step: int | None, name: str) -> LoadedRun:
-    """Reads the run's config and only the actor part of its checkpoint (name: expand_runs')."""
-    import jax
+def read_run_config(path: str, drop_sweep: bool = False) -> tuple[dict, Any]:
+    """A run folder's config.yaml as (raw mapping, typed config), or an EvalError naming the file."""
     import yaml
 
     import envs
     from cmsac_jax import config as config_lib
+
+    file = os.path.join(path, "config.yaml")
+    try:
+        with open(file) as f:
+            raw = yaml.safe_load(f) or {}
+        if not isinstance(raw, dict):
+            raise config_lib.ConfigError("it does not hold a mapping")
+        if drop_sweep:
+            raw.pop("sweep", None)
+        return raw, config_lib.build(raw, envs.config_class((raw.get("env") or {}).get("name", "tray_balance")))
+    except (yaml.YAMLError, ValueError) as e:  # ConfigError, and an unknown env.name, are ValueErrors
+        raise EvalError(f"--run {path}: {file} does not load ({e}); restore it as train.py wrote it") from None
+
+
+def load_run(path: str, step: int | None, name: str) -> LoadedRun:
+    """Reads the run's config and only the actor part of its checkpoint (name: expand_runs')."""
+    import jax
+
+    import envs
     from cmsac_jax.checkpoint import Checkpointer
     from cmsac_jax.training import Hyperparams, make_trainer
 
-    with open(os.path.join(path, "config.yaml")) as f:
-        raw = yaml.safe_load(f)
-    raw.pop("sweep", None)
-    cfg = config_lib.build(raw, envs.config_class(raw.get("env", {}).get("name", "tray_balance")))
+    _, cfg = read_run_config(path, drop_sweep=True)
     ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
     steps = ckpt.steps()
     if not steps:
@@ -272,6 +283,7 @@ def summarize(per_episode: dict) -> dict:
         "on_target_ratio_std": float(np.std(per_episode["on_target_ratio"])),
         "on_target_ratio": [float(x) for x in per_episode["on_target_ratio"]],
         "episode_length_mean": float(np.mean(length)),
+        "episode_lengths": [int(x) for x in length],
         "episodes": int(length.shape[0]),
         "terminations": {t[len("term_"):]: int(np.sum(per_episode[t] > 0)) for t in TERMINATIONS}
         | {"truncated": int(np.sum(per_episode["truncated"] > 0))},
@@ -426,15 +438,17 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
     return path
 
 
-def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps: int = 50) -> str:
-    """Renders one copy's episode (states' leaves (T, ...)) at size (width, height); raises
+def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps: int = 50,
+                length: int | None = None) -> str:
+    """Renders one copy's episode (states' leaves (T, ...)) at size (width, height), its first
+    `length` steps only (the episode's own length: after it ends the copy stands frozen); raises
     RuntimeError with an install hint where GL is missing."""
     import imageio.v2 as imageio
     import jax
 
     from envs.rendering import render_arrays
 
-    ps = states.pipeline_state  # one copy's states, leaves (T, ...)
+    ps = jax.tree.map(lambda x: x[:length], states.pipeline_state)  # one copy's states, leaves (T, ...)
     targets = jax.vmap(env.target_world)(ps)
     frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
                            height=size[1], width=size[0])
@@ -521,13 +535,21 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
                    progress=True, sweeps=()) -> int:
     """video: the videos' (width, height), or None for none. sweeps: expand_runs' sweeps, whose
     runs that differ only in their seed are summarized over seeds."""
+    os.makedirs(out)
+    try:
+        return _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps)
+    except BaseException:  # Ctrl-C included: an incomplete folder would block the same command next time
+        shutil.rmtree(out, ignore_errors=True)
+        print(f"the evaluation stopped before it finished; removed its incomplete {out}", file=sys.stderr)
+        raise
+
+
+def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps) -> int:
     from tqdm import tqdm
 
     import envs
-
     from cmsac_jax.runner import read_metrics
 
-    os.makedirs(out)
     bar = tqdm(total=len(runs), desc="evaluating", file=sys.stderr, disable=not progress)
     result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
     video_note = None
@@ -559,7 +581,7 @@ def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, vid
         for i, t in enumerate(trajectories if video and video_note is None else ()):
             try:
                 path = os.path.join(out, f"{stem}-{t}.mp4")
-                write_video(env, per[i]["_states"], path, video)
+                write_video(env, per[i]["_states"], path, video, length=int(per[i]["length"][0]))
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
                 video_note = f"video skipped: {e}"

@@ -137,20 +137,25 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     fig.savefig(path, dpi=90)
 
 
-def main():
+def main(argv=None):
     ap = cli.parser(__doc__)
     ap.add_argument("runs", nargs="+", help="NAME=PATH: a run folder or its metrics.jsonl; for a group of runs, "
                     "PATH,PATH,... or a quoted glob")
     ap.add_argument("--last", type=int, default=5, help="evaluations averaged at the end")
     ap.add_argument("--after-steps", type=float, default=12e6, help="phase-1 share counted after this step")
-    ap.add_argument("--plot", default=None)
-    ap.add_argument("--title", default="learning curves")
-    args = ap.parse_args()
+    ap.add_argument("--plot", default=None, metavar="PNG", help="draw each group's mean curve and min-max band here")
+    ap.add_argument("--title", default="learning curves", help="the plot's title")
+    args = ap.parse_args(argv)
+    if args.plot and not os.path.isdir(os.path.dirname(os.path.abspath(args.plot))):
+        raise SystemExit(f"--plot {args.plot}: its folder does not exist; create it or choose another path")
     paths = {}
     for item in args.runs:
         name, sep, spec = item.partition("=")
         if not sep:
             raise SystemExit(f"{item!r}: expected NAME=PATH (or NAME=PATH,PATH,... or NAME='GLOB' for a group)")
+        if name in paths:
+            raise SystemExit(f"{item!r}: the name {name!r} is given twice; give each group one NAME=, with its runs "
+                             f"as PATH,PATH,... or a quoted glob")
         paths[name] = expand(spec)
     runs = {name: [read(p) for p in group] for name, group in paths.items()}
     for name, group in runs.items():

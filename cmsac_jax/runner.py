@@ -250,8 +250,6 @@ def train_runs(
     if resume:
         check_resume_config(out, base_cfg)
     runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]
-    for r in runs:
-        os.makedirs(r.out, exist_ok=True)
 
     trainer = make_trainer(base_cfg, env)
     hps = [hyperparams_from_config(c.algo) for c in run_cfgs]
@@ -276,10 +274,6 @@ def train_runs(
         before_compile(abstract)
 
     root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
-    run_ckpts = [root_ckpt] if not batched else [
-        Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
-    checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts]}.values())
-
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
     if resume:
         restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings))
@@ -294,9 +288,22 @@ def train_runs(
             wall_offset = float(meta.get("wall_s", 0.0))
             for r in runs:
                 r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
+                if not r.rows or r.rows[-1]["env_steps"] != int(meta["step"]):
+                    root_ckpt.close()
+                    raise RunError(
+                        f"--resume: {r.metrics_path} does not reach the checkpoint's env step {meta['step']} "
+                        f"(it {'ends at ' + str(r.rows[-1]['env_steps']) if r.rows else 'is missing or empty'}): the "
+                        f"run folder was removed or damaged, and --resume cannot rebuild its metrics; train again "
+                        f"into another --out")
             if start_chunk >= num_chunks(base_cfg):
+                root_ckpt.close()
                 return _already_trained(out, runs, state, int(meta["step"]), base_cfg, plot)
             print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
+    for r in runs:
+        os.makedirs(r.out, exist_ok=True)
+    run_ckpts = [root_ckpt] if not batched else [
+        Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
+    checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts]}.values())
     with open(os.path.join(out, "config.yaml"), "w") as f:
         f.write(config_lib.dump(base_cfg))
     if batched:

@@ -16,7 +16,7 @@ import dataclasses
 import itertools
 import json
 import os
-from typing import Any, Callable, Mapping
+from typing import Any, Mapping
 
 import jax
 import numpy as np
@@ -78,7 +78,10 @@ def check_sweep(cfg: config_lib.Config) -> None:
             )
         if len(values) == 0:  # a value that is not a list is refused when the config is built
             raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
-        config_lib.typed_axis(key, values)  # names the first value of the wrong type
+        typed = config_lib.typed_axis(key, values)  # names the first value of the wrong type
+        twice = [v for i, v in enumerate(typed) if v in typed[:i]]
+        if twice:  # two identical runs would pass for two samples (a std of 0 over "two seeds")
+            raise ConfigError(f"sweep.{key}: {twice[0]!r} is listed twice; list each value once")
 
 
 def _replace(cfg: config_lib.Config, key: str, value: Any) -> config_lib.Config:

@@ -97,6 +97,11 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     for not_a_run in ("run-007", "program-cmsac", "sweep.json"):
         with pytest.raises(SystemExit, match="not a run folder"):
             compare_runs.expand(str(tmp_path / not_a_run))
+    # a NAME given twice would keep only its last group
+    with pytest.raises(SystemExit, match="the name 'X' is given twice"):
+        compare_runs.main([f"X={paths[0]}", f"X={paths[1]}"])
+    with pytest.raises(SystemExit, match="its folder does not exist"):
+        compare_runs.main([f"X={paths[0]}", "--plot", str(tmp_path / "nope" / "c.png")])
 
 
 def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):

@@ -132,8 +132,15 @@ def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
     assert "os.fork()" not in proc.stderr, "ffmpeg started by forking the JAX process"
     videos = sorted(p for p in os.listdir(out) if p.endswith(".mp4"))
     assert len(videos) == 8, videos  # 4 runs x 2 trajectories
-    frames = iio.imread(out / videos[0])
-    assert frames.shape == (T, 120, 160, 3), "one frame per step, at --video-size"
+    result = json.loads((out / "eval.json").read_text())
+    lengths = {f"{name.replace('/', '-')}-{t}.mp4": entry["trajectories"][t]["episode_lengths"][0]
+               for name, entry in result["runs"].items() for t in entry["trajectories"]}
+    assert sorted(lengths) == videos
+    for video in videos[:2]:
+        frames = iio.imread(out / video)
+        # one frame per step of the episode shown (its first), not the frozen steps after it ended
+        assert frames.shape == (lengths[video], 120, 160, 3), (video, frames.shape, lengths[video])
+    assert 1 < lengths[videos[0]] <= T
     assert frames.std() > 10, "a blank video"
     assert not np.array_equal(frames[0], frames[-1]), "the scene moves"
 
@@ -208,6 +215,31 @@ def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args
     assert evaluate.main([*base, *args, "--out", str(out), "--no-progress"]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt  # Ctrl-C while the evaluation program is being built
+
+    monkeypatch.setattr(evaluate, "evaluation_program", interrupted)
+    out = tmp_path / "o"
+    with pytest.raises(KeyboardInterrupt):
+        evaluate.main(["--run", str(smoke_run[0]), "--out", str(out), "--no-progress"])
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda text: text.replace("batch_size:", "batchsize:"), "algo.batchsize: unknown key"),
+    (lambda text: text + "algo: [\n", "while parsing"),
+])
+def test_a_run_config_edited_by_hand_is_named(smoke_run, tmp_path, capsys, edit, message):
+    run = tmp_path / "edited"
+    shutil.copytree(smoke_run[0], run)
+    (run / "config.yaml").write_text(edit((run / "config.yaml").read_text()))
+    assert evaluate.main(["--run", str(run), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert f"error: --run {run}: {run / 'config.yaml'} does not load (" in err and message in err, err
+    assert "restore it as train.py wrote it" in err and "Traceback" not in err
 
 
 def test_existing_output_folder_is_never_overwritten(evaluated, capsys):

@@ -135,8 +135,11 @@ def test_sweep_over_a_shape_changing_key_is_refused(key):
     ("sweep.algo.actor_lr=[1e-3,fast]", "sweep.algo.actor_lr[1]: expected a number, got 'fast'"),
     ("sweep.seed=[0,1.5]", "sweep.seed[1]: expected an integer, got 1.5"),
     ("sweep.algo.name=[cmsac,ppo]", "sweep.algo.name[1]: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
+    ("sweep.seed=[0,1,0]", "sweep.seed: 0 is listed twice; list each value once"),
+    ("sweep.algo.actor_lr=[1e-3,0.001]", "sweep.algo.actor_lr: 0.001 is listed twice"),
+    ("sweep.algo.msac_weights=[[0.5,0.5],[0.5,0.5]]", "sweep.algo.msac_weights: (0.5, 0.5) is listed twice"),
 ])
-def test_sweep_value_of_the_wrong_type_is_named(override, message):
+def test_sweep_value_of_the_wrong_type_or_listed_twice_is_named(override, message):
     cfg = config_lib.load(None, [override])
     with pytest.raises(ConfigError) as e:
         check_sweep(cfg)
@@ -172,3 +175,22 @@ def test_sweep_resume_continues_the_whole_sweep(sweep_result, tmp_path):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     rows = [json.loads(line) for line in (out / "run-001" / "metrics.jsonl").read_text().splitlines()]
     assert [r["env_steps"] for r in rows] == [0, 160, 320, 480, 640]
+
+
+def test_sweep_resume_refuses_a_removed_run_folder_and_finishes_nothing_twice(sweep_result, tmp_path):
+    import shutil
+
+    cfg, done, _ = sweep_result
+    out = tmp_path / "copy"
+    shutil.copytree(done, out)
+    files = {p: p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and "checkpoints" not in p.parts}
+    resumed = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                          progress=False, plot=False)  # already at its length: nothing is compiled or rewritten
+    assert resumed.summary["sweep"]["runs"] == json.loads((done / "sweep.json").read_text())["runs"]
+    assert {p: p.read_bytes() for p in files} == files
+    shutil.rmtree(out / "run-001")
+    with pytest.raises(RunError, match=r"run-001/metrics\.jsonl does not reach the checkpoint's env step 640 \(it is "
+                                       r"missing or empty\).*cannot rebuild"):
+        train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                    progress=False, plot=False)
+    assert not (out / "run-001").exists()
