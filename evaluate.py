@@ -43,16 +43,17 @@ def parse_args(argv=None):
     p.add_argument("--run", action="append", required=True,
                    help="run folder (repeat to compare runs); a sweep's folder stands for all its runs")
     p.add_argument("--step", type=int, default=None, help="checkpoint step (default: the latest)")
-    p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle")
-    p.add_argument("--episodes", type=int, default=100)
+    p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle",
+                   help="paths to evaluate on, comma-separated (default: ellipse,s_curve,square,triangle)")
+    p.add_argument("--episodes", type=int, default=100, help="episodes per path and magnitude (default: 100)")
     p.add_argument("--disturbance", default="0,5,10,20,40",
                    help="robustness sweep on each run's training path: standard deviations in newtons of the "
-                        "Gaussian force added to every anchor force every 10 steps; '' to skip")
+                        "Gaussian force added to every anchor force every 10 steps; '' to skip (default: 0,5,10,20,40)")
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
-                                                             f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]}")
+                                                             f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
     p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs)")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
 

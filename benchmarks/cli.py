@@ -15,7 +15,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 class _Formatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    """The docstring's own line breaks, and `(default: ...)` after every option's help."""
+    """The docstring's own line breaks, and `(default: ...)` after every option's help (but not
+    `(default: None)` after a help that says what happens without the option)."""
+
+    def _get_help_string(self, action):
+        if action.default is None and action.help and "%(default)" not in action.help:
+            return action.help
+        return super()._get_help_string(action)
 
 
 def parser(doc: str | None) -> argparse.ArgumentParser:

@@ -134,7 +134,7 @@ def main():
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--variant", action="append", default=None,
-                    help="NAME or NAME:key=value,key=value (repeatable; default: default)")
+                    help="NAME or NAME:key=value,key=value; repeatable (none given: one variant, default, at the config)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--hlo-dir", default=None,
                     help="also write each variant's optimized HLO there, as NAME.hlo.txt.gz")

@@ -19,6 +19,7 @@ fails to restore; `restore_latest` then falls back to the previous good step and
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 import shutil
@@ -33,6 +34,16 @@ import orbax.checkpoint as ocp
 
 class CheckpointError(RuntimeError):
     pass
+
+
+class _NoReadOnlyNotice(logging.Filter):
+    """Orbax logs a warning for every read-only manager, which is what evaluation asks for."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        return not record.getMessage().startswith("Given directory is read only")
+
+
+logging.getLogger("absl").addFilter(_NoReadOnlyNotice())
 
 
 def _flat(tree: Any) -> dict:

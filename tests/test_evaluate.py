@@ -53,6 +53,7 @@ def test_all_outputs_appear_with_their_keys(evaluated):
     run, out, proc = evaluated
     result = json.loads((out / "eval.json").read_text())
     assert len(result["runs"]) == 4, "two --run flags and a sweep of two runs, side by side"
+    assert "read only" not in proc.stderr, "orbax's notice for every checkpoint opened to read"
     for entry in result["runs"].values():
         assert set(entry["trajectories"]) == {"ellipse", "square"}
         for t in entry["trajectories"].values():
