@@ -52,7 +52,7 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
-    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs)")
+    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
@@ -388,7 +388,7 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
             sd = np.array([e["target_reward_std"] for e in r["robustness"]])
             ax.plot(m, mu, marker="o", label=f"{name} ({r['trained_on']})")
             ax.fill_between(m, mu - sd, mu + sd, alpha=0.2)
-        ax.set_xlabel("disturbance magnitude")
+        ax.set_xlabel("disturbance magnitude (N, std of the anchor force)")
         ax.set_ylabel("normalized target reward")
         ax.set_title("robustness", fontsize=9)
         ax.legend(fontsize=7)
@@ -412,7 +412,8 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
     under disturbance (mean, band: sample std)."""
     import matplotlib.pyplot as plt
 
-    fig, (bars, curves) = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = plt.subplots(1, 2 if mags else 1, figsize=(10 if mags else 5, 3.6), squeeze=False)
+    bars, curves = axes[0][0], axes[0][-1]  # without magnitudes (--disturbance ''), the bars alone
     width = 0.8 / len(groups)
     for i, g in enumerate(groups):
         keys = [f"{t}/target_reward" for t in trajectories]
@@ -430,9 +431,10 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
     bars.set_ylabel("normalized target reward")
     bars.set_title("per path, over seeds", fontsize=9)
     bars.legend(fontsize=7)
-    curves.set_xlabel("disturbance magnitude")
-    curves.set_title("under disturbance, on the training path, over seeds", fontsize=9)
-    curves.legend(fontsize=7)
+    if mags:
+        curves.set_xlabel("disturbance magnitude (N, std of the anchor force)")
+        curves.set_title("under disturbance, on the training path, over seeds", fontsize=9)
+        curves.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -475,7 +477,8 @@ def main(argv=None) -> int:
             if len(args.run) == 1:
                 out = os.path.join(args.run[0], "eval" if args.step is None else f"eval-{args.step}")
             else:
-                out = os.path.join("evals", "-vs-".join(os.path.basename(os.path.normpath(r)) for r in args.run))
+                out = os.path.join("evals", "-vs-".join(os.path.basename(os.path.normpath(r)) for r in args.run)
+                                   + ("" if args.step is None else f"-{args.step}"))
         if os.path.exists(out):
             raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")
         from cmsac_jax import compile_cache

@@ -218,6 +218,17 @@ def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args
     assert not out.exists()
 
 
+def test_over_seeds_plot_has_no_empty_disturbance_panel_without_magnitudes(tmp_path):
+    import imageio.v3 as iio
+
+    group = {"sweep": "seeds", "settings": {"algo.name": "cmsac"}, "seeds": [0, 1],
+             "mean": {"ellipse/target_reward": 0.5, "disturbance 10.0/target_reward": 0.4},
+             "std": {"ellipse/target_reward": 0.1, "disturbance 10.0/target_reward": None}}
+    widths = [iio.imread(evaluate.plot_over_seeds([group], ["ellipse"], mags, str(tmp_path / f"{len(mags)}.png"))).shape[1]
+              for mags in ([], [10.0])]
+    assert widths[1] > 1.8 * widths[0], widths  # bars alone, then bars and curves side by side
+
+
 def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt  # Ctrl-C while the evaluation program is being built
