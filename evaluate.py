@@ -113,7 +113,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
 
     runs, sweeps = [], []
     for path in paths:
-        raw, cfg = read_run_config(path)
+        cfg = read_run_config(path)
         name = os.path.basename(os.path.normpath(path))
         parent = os.path.dirname(os.path.normpath(path))
         if name.startswith("program-") and os.path.isfile(os.path.join(parent, "sweep.json")):
@@ -143,8 +143,8 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     return runs, sweeps
 
 
-def read_run_config(path: str, drop_sweep: bool = False) -> tuple[dict, Any]:
-    """A run folder's config.yaml as (raw mapping, typed config), or an EvalError naming the file."""
+def read_run_config(path: str, drop_sweep: bool = False) -> Any:
+    """A run folder's config.yaml as its typed config, or an EvalError naming the file."""
     import yaml
 
     import envs
@@ -158,7 +158,7 @@ def read_run_config(path: str, drop_sweep: bool = False) -> tuple[dict, Any]:
             raise config_lib.ConfigError("it does not hold a mapping")
         if drop_sweep:
             raw.pop("sweep", None)
-        return raw, config_lib.build(raw, envs.config_class((raw.get("env") or {}).get("name", "tray_balance")))
+        return config_lib.build(raw, envs.config_class((raw.get("env") or {}).get("name", "tray_balance")))
     except (yaml.YAMLError, ValueError) as e:  # ConfigError, and an unknown env.name, are ValueErrors
         raise EvalError(f"--run {path}: {file} does not load ({e}); restore it as train.py wrote it") from None
 
@@ -171,7 +171,7 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
     from cmsac_jax.checkpoint import Checkpointer
     from cmsac_jax.training import Hyperparams, make_trainer
 
-    _, cfg = read_run_config(path, drop_sweep=True)
+    cfg = read_run_config(path, drop_sweep=True)
     ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
     steps = ckpt.steps()
     if not steps:
