@@ -360,7 +360,7 @@ def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     axes = sweep.get("axes") if isinstance(sweep, Mapping) else None
     for axis, values in axes.items() if isinstance(axes, Mapping) else ():
         if not isinstance(values, (list, tuple)):  # a sweep over one value is still a list
-            one = "train.seed" if axis == "seed" else axis
+            one = axis_key(axis)
             raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
                               f"[{values!r}], or set the one value without a sweep ({one}={values!r})")
     if isinstance(axes, Mapping):
@@ -372,10 +372,15 @@ def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     return cfg
 
 
+def axis_key(axis: str) -> str:
+    """The config key a sweep axis sets: `seed` is shorthand for `train.seed`."""
+    return "train.seed" if axis == "seed" else axis
+
+
 def typed_axis(axis: str, values: Any) -> list:
     """An axis's values typed as the key they set (YAML reads `1e-3` as a string), so sweep.json
     and the run folders record numbers. A key that is not a config field is left as it is."""
-    section, _, name = ("train.seed" if axis == "seed" else axis).partition(".")
+    section, _, name = axis_key(axis).partition(".")
     cls = typing.get_type_hints(Config).get(section)
     hints = typing.get_type_hints(cls) if dataclasses.is_dataclass(cls) else {}
     if name not in hints:

@@ -275,30 +275,34 @@ def train_runs(
 
     root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
-    if resume:
-        restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings))
+    restored = None
+    try:  # a refusal, or a run already at its length, closes the checkpointer before anything is written
+        restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings)) if resume else None
         if restored is not None:
             state, meta = restored
             state = jax.device_put(state, shardings)  # places the zero-size leaves, rebuilt on the host
-            start_chunk = int(meta["chunk"])
-            if int(meta["step"]) != start_chunk * steps_per_chunk(base_cfg):
+            start_chunk, step = int(meta["chunk"]), int(meta["step"])
+            if step != start_chunk * steps_per_chunk(base_cfg):
                 raise CheckpointError(
-                    f"checkpoint {meta['step']} was written with a different chunk size (train.chunk_iterations "
+                    f"checkpoint {step} was written with a different chunk size (train.chunk_iterations "
                     f"x train.num_envs); resume with the run's own values of both")
             wall_offset = float(meta.get("wall_s", 0.0))
             for r in runs:
-                r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= int(meta["step"])]
-                if not r.rows or r.rows[-1]["env_steps"] != int(meta["step"]):
-                    root_ckpt.close()
+                r.rows = [row for row in read_metrics(r.metrics_path) if row["env_steps"] <= step]
+                if not r.rows or r.rows[-1]["env_steps"] != step:
                     raise RunError(
-                        f"--resume: {r.metrics_path} does not reach the checkpoint's env step {meta['step']} "
+                        f"--resume: {r.metrics_path} does not reach the checkpoint's env step {step} "
                         f"(it {'ends at ' + str(r.rows[-1]['env_steps']) if r.rows else 'is missing or empty'}): the "
                         f"run folder was removed or damaged, and --resume cannot rebuild its metrics; train again "
                         f"into another --out")
-            if start_chunk >= num_chunks(base_cfg):
-                root_ckpt.close()
-                return _already_trained(out, runs, state, int(meta["step"]), base_cfg, plot)
-            print(f"resuming {out} from env step {meta['step']}", file=sys.stderr)
+    except BaseException:
+        root_ckpt.close()
+        raise
+    if restored is not None:
+        if start_chunk >= num_chunks(base_cfg):
+            root_ckpt.close()
+            return _already_trained(out, runs, state, step, base_cfg, plot)
+        print(f"resuming {out} from env step {step}", file=sys.stderr)
     for r in runs:
         os.makedirs(r.out, exist_ok=True)
     run_ckpts = [root_ckpt] if not batched else [

@@ -60,14 +60,10 @@ _WHY_NOT = {
 }
 
 
-def _canonical(key: str) -> str:
-    return "train.seed" if key == "seed" else key
-
-
 def check_sweep(cfg: config_lib.Config) -> None:
     """Refuses axes that are not traced, naming the key and why, before anything is compiled."""
     for key, values in cfg.sweep.axes.items():
-        k = _canonical(key)
+        k = config_lib.axis_key(key)
         if k not in SWEEPABLE and k not in STRUCTURAL:
             why = _WHY_NOT.get(k) or (
                 "environment parameters are compiled into the scene" if k.startswith("env.") else "it is not a config key that a sweep can trace")
@@ -100,7 +96,7 @@ def grid(cfg: config_lib.Config) -> list[tuple[dict, config_lib.Config]]:
     for values in itertools.product(*(cfg.sweep.axes[k] for k in keys)):
         run_cfg = dataclasses.replace(cfg, sweep=config_lib.SweepConfig())
         for k, v in zip(keys, values):
-            run_cfg = _replace(run_cfg, _canonical(k), v)
+            run_cfg = _replace(run_cfg, config_lib.axis_key(k), v)
         points.append((dict(zip(keys, values)), run_cfg))
     return points
 
@@ -228,7 +224,7 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
 
 def find_seed_axis(axes: Mapping[str, Any]) -> str | None:
     """The sweep axis that sets the seed (`seed` or `train.seed`), or None."""
-    return next((a for a in axes if _canonical(a) == "train.seed"), None)
+    return next((a for a in axes if config_lib.axis_key(a) == "train.seed"), None)
 
 
 def _mean_and_std(values) -> tuple[float, float | None]:
