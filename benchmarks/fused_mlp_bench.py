@@ -45,11 +45,11 @@ def make_body(fn, wrt):
 
 def main():
     ap = cli.parser(__doc__)
-    ap.add_argument("--repeats", type=int, default=200)
-    ap.add_argument("--passes", default=",".join(PASSES))
+    ap.add_argument("--repeats", type=int, default=200, help="passes per timed call (one lax.scan)")
+    ap.add_argument("--passes", default=",".join(PASSES), help="comma-separated subset of the passes above")
     ap.add_argument("--tiles", default="0,16,32,64", help="rows per program; 0: fused_mlp's choice")
-    ap.add_argument("--chunks", default="32,64,128")
-    ap.add_argument("--warps", default="4,8")
+    ap.add_argument("--chunks", default="32,64,128", help="comma-separated fused_mlp.TUNING['chunk'] values")
+    ap.add_argument("--warps", default="4,8", help="comma-separated fused_mlp.TUNING['num_warps'] values")
     ap.add_argument("--full-k", default="0,1", help="fused_mlp.TUNING['full_k'] values")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()

@@ -30,7 +30,7 @@ def parse_args():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--devices", default="1,2,4")
+    ap.add_argument("--devices", default="1,2,4", help="comma-separated device counts, one pair of rows each")
     ap.add_argument("--runs", type=int, default=8, help="runs in the sweep rows (0: no sweep rows)")
     ap.add_argument("--chunks", type=int, default=2, help="timed chunks after the compiling one")
     ap.add_argument("--weak", action="store_true", help="num_envs and buffer_capacity per device, not in total")

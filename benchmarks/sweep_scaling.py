@@ -12,7 +12,6 @@ from __future__ import annotations
 import time
 
 import jax
-import numpy as np
 
 import cli
 from common import report, trainer_for
@@ -22,8 +21,8 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--runs", default="1,4,16")
-    ap.add_argument("--chunks", type=int, default=2)
+    ap.add_argument("--runs", default="1,4,16", help="comma-separated run counts, one row each")
+    ap.add_argument("--chunks", type=int, default=2, help="timed chunks after the compiling one")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.sweep import memory_terms

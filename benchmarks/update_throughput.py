@@ -21,7 +21,7 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--batch-sizes", default="256,512")
+    ap.add_argument("--batch-sizes", default="256,512", help="comma-separated algo.batch_size values, one row each")
     ap.add_argument("--updates", type=int, default=200, help="updates per timed call (one lax.scan)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()

@@ -129,21 +129,29 @@ def test_every_benchmark_script_explains_itself_and_its_defaults():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     scripts = sorted(p for p in glob.glob(os.path.join(root, "benchmarks", "*.py"))
                      if os.path.basename(p) not in ("common.py", "cli.py"))
-    # one process for all of them (jax imports once): each script's main() under runpy, --help exits 0
-    code = ("import contextlib, io, json, runpy, sys\nout = {}\n"
+    # one process for all of them (jax imports once): each script's main() under runpy, --help exits 0;
+    # the options whose help is no more than their default are collected as each parser parses
+    code = ("import contextlib, io, json, runpy, sys\nimport cli\nout = {}; bare = []\n"
+            "parse = cli._Parser.parse_known_args\n"
+            "def noting(self, *a, **k):\n"
+            "    bare.extend(o for x in self._actions for o in x.option_strings[:1]\n"
+            "                if x.help is None or x.help.startswith('(default'))\n"
+            "    return parse(self, *a, **k)\n"
+            "cli._Parser.parse_known_args = noting\n"
             "for path in sys.argv[1:]:\n"
-            "    sys.argv = [path, '--help']; buf = io.StringIO()\n"
+            "    sys.argv = [path, '--help']; buf = io.StringIO(); bare = []\n"
             "    try:\n"
             "        with contextlib.redirect_stdout(buf): runpy.run_path(path, run_name='__main__')\n"
-            "    except SystemExit as e: out[path] = (e.code, buf.getvalue())\n"
+            "    except SystemExit as e: out[path] = (e.code, buf.getvalue(), bare)\n"
             "print(json.dumps(out))\n")
     proc = subprocess.run([sys.executable, "-c", code, *scripts], capture_output=True, text=True, cwd=root,
                           env={**os.environ, "PYTHONPATH": os.path.join(root, "benchmarks") + os.pathsep + root})
     assert proc.returncode == 0, proc.stderr[-2000:]
     helps = json.loads(proc.stdout.splitlines()[-1])
     assert sorted(helps) == scripts
-    for path, (rc, text) in helps.items():
+    for path, (rc, text, bare) in helps.items():
         with open(path) as f:
             first = f.read().split("\n", 1)[0].lstrip('r"')
         assert rc in (0, None) and first in text, (path, text[:300])
-        assert "(default: " in text, path
+        assert "(default: " in " ".join(text.split()), path  # argparse may wrap the line after "(default:"
+        assert bare == [], f"{path}: options with no description: {bare}"
