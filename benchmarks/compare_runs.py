@@ -2,7 +2,8 @@ r"""Learning curves of runs side by side, to check that a speed change did not c
 
 Reads each run's metrics.jsonl (a run folder, or the file itself) and prints, per run: the env
 step where J_lift first reached its threshold d, the share of phase-1 updates after
---after-steps, and the mean of the last --last in-training evaluations; with --plot, the eval
+--after-steps, and the mean of the last --last in-training evaluations (never the untrained one
+at step 0, which counts only in a run that has no other); with --plot, the eval
 lift and target rewards and J_lift against env steps.
 
   python benchmarks/compare_runs.py "before=docs/bench/h100-2026-12-14/paper_run_before_metrics.jsonl" \
@@ -70,7 +71,9 @@ def summary(rows: list[dict], last: int, after_steps: float) -> dict:
                if r.get("J/phase0") is not None and r["J/phase0"] >= r.get("threshold/phase0", np.inf)]
     late = [r["phase_fraction/phase1"] for r in rows
             if r["env_steps"] > after_steps and r.get("phase_fraction/phase1") is not None]
-    tail = evaluations(rows)[-last:]
+    evals = evaluations(rows)
+    # the untrained policy's evaluation at step 0 is no part of where training ended (unless it is all there is)
+    tail = ([r for r in evals if r["eval/env_steps"] > 0] or evals)[-last:]
     out = {"J_lift_reaches_d_at": crossed[0] if crossed else None,
            "phase1_share_after": float(np.mean(late)) if late else None,
            "evaluations_averaged": len(tail)}  # fewer than --last when the run has fewer evaluations

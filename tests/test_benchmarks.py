@@ -92,6 +92,13 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     assert group["evaluations_averaged"] == 2
     # asked for more evaluations than a run has: it says how many it averaged
     assert compare_runs.summary(compare_runs.read(paths[0]), last=50, after_steps=4e6)["evaluations_averaged"] == 8
+    # the untrained evaluation at step 0 (train.py's first line) is left out while trained ones exist
+    rows = compare_runs.read(paths[0])
+    untrained = dict(rows[0], env_steps=0, **{"eval/env_steps": 0, "eval/target_reward": -9.0})
+    everything = compare_runs.summary([untrained] + rows, last=50, after_steps=4e6)
+    assert everything["evaluations_averaged"] == 8
+    assert everything["last50_mean/eval/target_reward"] == pytest.approx(0.535)
+    assert compare_runs.summary([untrained], last=5, after_steps=4e6)["last5_mean/eval/target_reward"] == -9.0
     with pytest.raises(SystemExit, match="matches no run"):
         compare_runs.expand(str(tmp_path / "run-9*"))
     for not_a_run in ("run-007", "program-cmsac", "sweep.json"):
