@@ -43,10 +43,12 @@ def load_config(args):
     if args.resume:
         if args.out is None:
             raise config_lib.ConfigError("--resume needs --out: the run folder to continue")
+        from cmsac_jax.runner import check_not_sweep_part, prepare_run_dir
+
+        prepare_run_dir(args.out, True)  # names a missing folder or a file before anything is read from it
+        check_not_sweep_part(args.out)
         if path is None:
             path = os.path.join(args.out, "config.yaml")
-            if not os.path.isfile(path):
-                raise config_lib.ConfigError(f"--resume: {args.out} is not a run folder (no config.yaml)")
     elif path is None:
         path = DEFAULT_CONFIG
     raw = config_lib.load_raw(path, args.set)
@@ -72,6 +74,7 @@ def main(argv=None) -> int:
     from cmsac_jax.checkpoint import CheckpointError
     from cmsac_jax.runner import RunError
 
+    out = None
     try:
         cfg, path = load_config(args)
         out = args.out or os.path.join("runs", f"{os.path.splitext(os.path.basename(path))[0]}-{time.strftime('%Y%m%d-%H%M%S')}")
@@ -107,6 +110,15 @@ def main(argv=None) -> int:
     except (config_lib.ConfigError, RunError, CheckpointError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # the runner has closed its checkpointers, each save in flight finished or dropped
+        if out is not None and os.path.isfile(os.path.join(out, "config.yaml")):
+            ckpts = os.path.join(out, "checkpoints")
+            saved = os.path.isdir(ckpts) and any(name.isdigit() for name in os.listdir(ckpts))
+            print(f"\nstopped (Ctrl-C); python train.py --out {out} --resume goes on from "
+                  f"{'its latest checkpoint' if saved else 'the start (no checkpoint was saved yet)'}", file=sys.stderr)
+        else:
+            print("\nstopped (Ctrl-C) before the run folder was written", file=sys.stderr)
+        return 130
     final = result.summary.get("final", {})
     shown = {k: final[k] for k in sorted(final) if k in TRAY_ALIASES or k.startswith("eval/return")}
     sweep = result.summary.get("sweep")

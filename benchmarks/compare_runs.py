@@ -50,7 +50,9 @@ def expand(spec: str) -> list[str]:
     for part in spec.split(","):
         if os.path.exists(part) or not glob.has_magic(part):
             if not _is_run(part):
-                raise SystemExit(f"{part!r}: not a run folder (with metrics.jsonl) or a metrics .jsonl file")
+                inside = os.path.join(part, "run-*")
+                hint = f"; for the runs of a sweep, give the glob '{inside}'" if any(map(_is_run, glob.glob(inside))) else ""
+                raise SystemExit(f"{part!r}: not a run folder (with metrics.jsonl) or a metrics .jsonl file{hint}")
             matches = [part]
         else:
             matches = [m for m in sorted(glob.glob(part)) if _is_run(m)]
@@ -149,6 +151,8 @@ def main(argv=None):
     ap.add_argument("--plot", default=None, metavar="PNG", help="draw each group's mean curve and min-max band here")
     ap.add_argument("--title", default="learning curves", help="the plot's title")
     args = ap.parse_args(argv)
+    if args.last < 1:
+        raise SystemExit(f"--last {args.last}: must be at least 1 (the number of evaluations averaged at the end)")
     if args.plot and not os.path.isdir(os.path.dirname(os.path.abspath(args.plot))):
         raise SystemExit(f"--plot {args.plot}: its folder does not exist; create it or choose another path")
     paths = {}
@@ -171,6 +175,7 @@ def main(argv=None):
         print(f"{name} ({len(group)} runs)", json.dumps(group_summary(members), indent=2))
     if args.plot:
         plot(runs, args.plot, args.title)
+        print(f"wrote {args.plot}")
 
 
 if __name__ == "__main__":

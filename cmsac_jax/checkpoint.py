@@ -36,14 +36,18 @@ class CheckpointError(RuntimeError):
     pass
 
 
-class _NoReadOnlyNotice(logging.Filter):
-    """Orbax logs a warning for every read-only manager, which is what evaluation asks for."""
+class _OrbaxNoise(logging.Filter):
+    """Drops two orbax log records that say nothing to act on: the warning for every read-only
+    manager (what evaluation asks for), and the traceback of a save's wait that Ctrl-C cut short
+    (train.py then says how to resume)."""
 
     def filter(self, record: logging.LogRecord) -> bool:
+        if record.exc_info and isinstance(record.exc_info[1], KeyboardInterrupt):
+            return False
         return not record.getMessage().startswith("Given directory is read only")
 
 
-logging.getLogger("absl").addFilter(_NoReadOnlyNotice())
+logging.getLogger("absl").addFilter(_OrbaxNoise())
 
 
 def _flat(tree: Any) -> dict:

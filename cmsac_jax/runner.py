@@ -14,18 +14,22 @@ root, which is what `--resume` continues.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
 import os
+import re
 import signal
 import sys
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Mapping, Sequence
 
 import jax
 import numpy as np
+import yaml
 
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
@@ -81,8 +85,12 @@ def check_resume_config(out: str, cfg: config_lib.Config) -> None:
     unset = "(unset)"
     changed = [k for k in sorted(set(saved) | set(wanted))
                if k not in RESUME_MAY_CHANGE and saved.get(k, unset) != wanted.get(k, unset)]
+    # an emptied section ({} on one side) is named by the keys it lost, not once more as a whole
+    changed = [k for k in changed if not any(c.startswith(k + ".") for c in changed)]
+    axes = {config_lib.axis_key(k[len("sweep.axes."):]) for k in saved if k.startswith("sweep.axes.")}
     if changed:
         lines = "; ".join(f"{k} is {wanted.get(k, unset)!r} here but {saved.get(k, unset)!r} in the run"
+                          + (" (a sweep axis there: each run has its own value, from sweep.axes)" if k in axes else "")
                           for k in changed)
         raise RunError(
             f"--resume: {lines} ({path}). A resumed run goes on with its own learner, env and sweep, so "
@@ -102,19 +110,45 @@ def _crossed(prev_steps: int, steps: int, every: int) -> bool:
     return steps // every > prev_steps // every
 
 
+def sweep_of(folder: str) -> str | None:
+    """The sweep folder that `folder` is a run-NNN/ (or a program-<algo>/) of, or None."""
+    parent = os.path.dirname(os.path.normpath(folder))
+    if not re.fullmatch(r"run-\d+|program-.+", os.path.basename(os.path.normpath(folder))):
+        return None
+    try:
+        with open(os.path.join(parent, "config.yaml")) as f:
+            raw = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError):
+        return None
+    return parent if isinstance(raw, dict) and ((raw.get("sweep") or {}).get("axes")) else None
+
+
+def check_not_sweep_part(out: str) -> None:
+    """Refuses to resume a sweep's run-NNN/ or program-<algo>/ folder on its own: the sweep
+    keeps the training state of all its runs."""
+    sweep = sweep_of(out)
+    if sweep is not None:
+        raise RunError(f"--resume: {out} is part of the sweep {sweep}, which keeps the training state of all its "
+                       f"runs; resume the whole sweep: python train.py --out {sweep} --resume")
+
+
 def prepare_run_dir(out: str, resume: bool) -> None:
-    """Refuses to reuse a folder unless resuming; refuses to resume what is not a run."""
+    """Refuses to reuse a folder unless resuming (an empty one holds nothing to lose); refuses
+    to resume what is not a run."""
     if resume:
-        if not os.path.isdir(out):
+        if not os.path.exists(out):
             raise RunError(f"--resume: {out} does not exist; drop --resume to start a new run there")
+        if not os.path.isdir(out):
+            raise RunError(f"--resume: {out} is a file, not a run folder; point --out at a folder made by train.py")
         if not os.path.isfile(os.path.join(out, "config.yaml")):
             raise RunError(f"--resume: {out} is not a run folder (it has no config.yaml)")
         return
-    if os.path.exists(out):
-        raise RunError(
-            f"{out} already exists and is never overwritten: pass --resume to continue that run, "
-            "or choose another folder with --out"
-        )
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise RunError(f"--out {out} is a file; choose a folder with --out")
+    if os.path.isdir(out) and os.listdir(out):
+        fix = ("pass --resume to continue that run, or choose another folder with --out"
+               if os.path.isfile(os.path.join(out, "config.yaml")) else "choose another folder with --out")
+        raise RunError(f"{out} already exists and is never overwritten: {fix}")
 
 
 def read_metrics(path: str) -> list[dict]:
@@ -303,6 +337,9 @@ def train_runs(
             root_ckpt.close()
             return _already_trained(out, runs, state, step, base_cfg, plot)
         print(f"resuming {out} from env step {step}", file=sys.stderr)
+    elif resume:
+        print(f"{out} has no checkpoint yet (stopped before its first save): training from the start",
+              file=sys.stderr)
     for r in runs:
         os.makedirs(r.out, exist_ok=True)
     run_ckpts = [root_ckpt] if not batched else [
@@ -376,12 +413,11 @@ def train_runs(
             if _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last:
                 meta = {"chunk": chunk + 1, "wall_s": wall}
                 actors = actor_params(state)
-                if batched:
+                with held_interrupt():
                     root_ckpt.save(env_steps, state, actors, meta)
-                    for i, c in enumerate(run_ckpts):
-                        c.save(env_steps, None, unstack(actors, i), meta)
-                else:
-                    root_ckpt.save(env_steps, state, actors, meta)
+                    if batched:
+                        for i, c in enumerate(run_ckpts):
+                            c.save(env_steps, None, unstack(actors, i), meta)
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
             if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
                 for c in checkpointers:
@@ -423,6 +459,26 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: 
         else:
             summaries.append(_write_summary(r, None, plot))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
+
+
+@contextlib.contextmanager
+def held_interrupt():
+    """Holds a Ctrl-C (SIGINT) that comes inside the block until the block ends, then raises it:
+    a checkpoint save cut short while it is being started leaves orbax's background threads to
+    fail at exit, where one that has started is finished or dropped by close(). Only in the main
+    thread with Python's own SIGINT handler in place (elsewhere the block runs as it is)."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
+    caught = []
+    previous = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def _close_all(checkpointers: Sequence[Checkpointer], raise_first: bool = True) -> None:

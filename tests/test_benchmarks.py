@@ -107,6 +107,11 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     # a NAME given twice would keep only its last group
     with pytest.raises(SystemExit, match="the name 'X' is given twice"):
         compare_runs.main([f"X={paths[0]}", f"X={paths[1]}"])
+    with pytest.raises(SystemExit, match="give the glob '.*run-\\*'"):
+        compare_runs.expand(str(tmp_path))  # a sweep's folder, named outright
+    for last in ("0", "-1"):
+        with pytest.raises(SystemExit, match=f"--last {last}: must be at least 1"):
+            compare_runs.main([f"X={paths[0]}", "--last", last])
     with pytest.raises(SystemExit, match="its folder does not exist"):
         compare_runs.main([f"X={paths[0]}", "--plot", str(tmp_path / "nope" / "c.png")])
 

@@ -147,6 +147,98 @@ def test_resume_may_change_only_the_length_devices_and_schedule(smoke_run):
             check_resume_config(out, changed)
 
 
+def test_a_changed_section_and_a_swept_key_are_named_plainly(smoke_run, tmp_path):
+    """An emptied section is named by the keys it lost (not once more as a whole), and a key that
+    the run sweeps says that it is an axis there."""
+    import dataclasses
+
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.runner import RunError, check_resume_config
+
+    cfg = config_lib.load(os.path.join(smoke_run[0], "config.yaml"))
+    out = tmp_path / "sweep"
+    out.mkdir()
+    swept = dataclasses.replace(cfg, sweep=dataclasses.replace(cfg.sweep, axes={"algo.actor_lr": (1e-3, 3e-4)}))
+    (out / "config.yaml").write_text(config_lib.dump(swept))
+    other_lr = dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, actor_lr=1e-2))  # and no sweep
+    with pytest.raises(RunError) as e:
+        check_resume_config(str(out), other_lr)
+    message = str(e.value)
+    assert "sweep.axes.algo.actor_lr is '(unset)' here but [0.001, 0.0003] in the run" in message, message
+    assert "sweep.axes is" not in message
+    assert f"algo.actor_lr is 0.01 here but {cfg.algo.actor_lr!r} in the run (a sweep axis there" in message
+
+
+def test_run_folders_are_refused_or_taken_as_they_are(tmp_path):
+    """An empty folder holds nothing to lose; a file, a folder that is not a run, and one run of
+    a sweep are refused with the fix that applies to each."""
+    from cmsac_jax.runner import RunError, check_not_sweep_part, prepare_run_dir
+
+    (tmp_path / "empty").mkdir()
+    prepare_run_dir(str(tmp_path / "empty"), resume=False)
+    (tmp_path / "file").write_text("x")
+    for resume in (False, True):
+        with pytest.raises(RunError, match="is a file"):
+            prepare_run_dir(str(tmp_path / "file"), resume)
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("x")
+    with pytest.raises(RunError, match="never overwritten: choose another folder with --out$"):
+        prepare_run_dir(str(tmp_path / "other"), resume=False)
+    with pytest.raises(RunError, match="does not exist; drop --resume"):
+        prepare_run_dir(str(tmp_path / "nope"), resume=True)
+    sweep = tmp_path / "sweep"
+    (sweep / "run-001").mkdir(parents=True)
+    (sweep / "config.yaml").write_text("sweep:\n  axes:\n    train.seed: [0, 1]\n")
+    for part in ("run-001", "program-msac"):
+        with pytest.raises(RunError, match=f"part of the sweep {sweep}.*python train.py --out {sweep} --resume"):
+            check_not_sweep_part(str(sweep / part))
+    check_not_sweep_part(str(sweep))
+    (sweep / "config.yaml").write_text("sweep:\n  axes: {}\n")
+    check_not_sweep_part(str(sweep / "run-001"))  # a plain run's folder may be named run-001
+
+
+def test_resuming_one_run_of_a_sweep_points_at_the_sweep(smoke_run, tmp_path):
+    sweep = tmp_path / "seeds"
+    (sweep / "run-000").mkdir(parents=True)
+    text = (smoke_run[0] / "config.yaml").read_text()
+    (sweep / "run-000" / "config.yaml").write_text(text)
+    assert "sweep:\n  axes: {}\n" in text
+    (sweep / "config.yaml").write_text(text.replace("axes: {}", "axes:\n    train.seed: [0, 1]"))
+    proc = run_cli("train.py", "--out", str(sweep / "run-000"), "--resume", "--no-progress", timeout=120)
+    assert proc.returncode == 2, proc.stderr
+    assert f"resume the whole sweep: python train.py --out {sweep} --resume" in proc.stderr
+    assert sorted(os.listdir(sweep / "run-000")) == ["config.yaml"]
+
+
+def test_a_ctrl_c_inside_a_save_is_held_until_the_save_has_started():
+    import signal
+
+    from cmsac_jax.runner import held_interrupt
+
+    done = []
+    with pytest.raises(KeyboardInterrupt):
+        with held_interrupt():
+            os.kill(os.getpid(), signal.SIGINT)
+            done.append("the block ran on")
+    assert done == ["the block ran on"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_orbax_tracebacks_of_a_ctrl_c_are_not_logged():
+    import logging
+    import sys
+
+    from cmsac_jax import checkpoint
+
+    noise = checkpoint._OrbaxNoise()
+    try:
+        raise KeyboardInterrupt
+    except KeyboardInterrupt:
+        cut = logging.LogRecord("absl", logging.ERROR, __file__, 1, "Save Finalize thread failed.", (), sys.exc_info())
+    kept = logging.LogRecord("absl", logging.ERROR, __file__, 1, "a save failed: disk full", (), None)
+    assert not noise.filter(cut) and noise.filter(kept)
+
+
 @pytest.mark.parametrize(
     "args, message",
     [
@@ -156,7 +248,7 @@ def test_resume_may_change_only_the_length_devices_and_schedule(smoke_run):
         (["--set", "env.params.force_scal=5"], "env.params.force_scal: unknown key"),
         (["--set", "sweep.algo.hidden_sizes=[[8],[16]]"], "sweep.algo.hidden_sizes: cannot be swept"),
         (["--config", "configs/nope.yaml"], "does not exist"),
-        (["--resume"], "is not a run folder"),
+        (["--resume"], "does not exist; drop --resume to start a new run there"),
         pytest.param(["--set", "algo.matmul_precision=bfloat16"], "algo.matmul_precision: 'bfloat16' needs a GPU",
                      marks=pytest.mark.skipif(jax.default_backend() != "cpu", reason="the refusal is CPU-only")),
     ],
