@@ -92,14 +92,18 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
 
     trajectories = list(dict.fromkeys(_parse_list(args.trajectories, str, "trajectories")))  # each once
     bad = [t for t in trajectories if t not in envs.TRAJECTORIES]
-    if bad or not trajectories:
-        raise EvalError(f"--trajectories: unknown {', '.join(bad) or '(none given)'}; choose from {', '.join(envs.TRAJECTORIES)}")
+    if not trajectories:
+        raise EvalError(f"--trajectories: none given; choose from {', '.join(envs.TRAJECTORIES)}")
+    if bad:
+        raise EvalError(f"--trajectories: unknown {', '.join(bad)}; choose from {', '.join(envs.TRAJECTORIES)}")
     if args.episodes <= 0:
         raise EvalError(f"--episodes: must be > 0, got {args.episodes}")
     mags = list(dict.fromkeys(_parse_list(args.disturbance, float, "disturbance")))
     if any(m < 0 for m in mags):
         raise EvalError(f"--disturbance: magnitudes must be >= 0, got {args.disturbance}")
-    for run in args.run:
+    for i, run in enumerate(args.run):
+        if os.path.realpath(run) in map(os.path.realpath, args.run[:i]):
+            raise EvalError(f"--run {run}: given twice; give each run (or sweep) once")
         if not os.path.isfile(os.path.join(run, "config.yaml")):
             raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
     return trajectories, mags, _video_size(args.video_size)
@@ -605,7 +609,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     metrics = {r.name: read_metrics(os.path.join(r.path, "metrics.jsonl")) for r in runs}
     plot_results(result, metrics, out)
     print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation program{'s' * (len(programs) != 1)} "
-          f"for {len(runs)} runs: runs with the same env and networks share one)")
+          f"for {len(runs)} run{'s' * (len(runs) != 1)}: runs with the same env and networks share one)")
     for name, r in result["runs"].items():
         for t, s in r["trajectories"].items():
             print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "

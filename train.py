@@ -83,12 +83,10 @@ def main(argv=None) -> int:
         if cfg.sweep.axes:
             sweep_lib.check_sweep(cfg)
         # Refuse an existing folder before compiling anything.
-        from cmsac_jax.runner import prepare_run_dir
+        from cmsac_jax.runner import check_resume_config, length_note, prepare_run_dir, train_run
 
         prepare_run_dir(out, args.resume)
         if args.resume and not cfg.sweep.axes:  # a changed learner or env would not take effect (sweeps: train_sweep)
-            from cmsac_jax.runner import check_resume_config
-
             check_resume_config(out, cfg)
         from cmsac_jax import compile_cache
 
@@ -98,13 +96,20 @@ def main(argv=None) -> int:
         env = envs.from_config(cfg.env)
         from cmsac_jax.training import Hyperparams, make_trainer
 
-        print(f"training {cfg.algo.name} on {cfg.env.name}/{cfg.env.trajectory} into {out}", file=sys.stderr)
+        if cfg.sweep.axes:
+            points = sweep_lib.grid(cfg)
+            algos = sorted({c.algo.name for _, c in points})
+            what = f"a sweep of {len(points)} runs of {' and '.join(algos)}"
+        else:
+            what = cfg.algo.name
+        print(f"training {what} on {cfg.env.name}/{cfg.env.trajectory} into {out}", file=sys.stderr)
+        note = length_note(cfg)
+        if note:
+            print(note, file=sys.stderr)
         if cfg.sweep.axes:
             result = sweep_lib.train_sweep(cfg, env, out, make_trainer, Hyperparams.from_config,
                                            resume=args.resume, aliases=TRAY_ALIASES, progress=not args.no_progress)
         else:
-            from cmsac_jax.runner import train_run
-
             result = train_run(cfg, env, out, make_trainer, Hyperparams.from_config, resume=args.resume,
                                aliases=TRAY_ALIASES, progress=not args.no_progress)
     except (config_lib.ConfigError, RunError, CheckpointError) as e:

@@ -106,6 +106,16 @@ def num_chunks(cfg: config_lib.Config) -> int:
     return max(1, math.ceil(cfg.train.total_env_steps / steps_per_chunk(cfg)))
 
 
+def length_note(cfg: config_lib.Config) -> str | None:
+    """A note when whole chunks make the run more than 10% longer than train.total_env_steps
+    (at the shipped configs the rounding is under 1%, and goes unsaid)."""
+    trained = num_chunks(cfg) * steps_per_chunk(cfg)
+    if trained <= 1.1 * cfg.train.total_env_steps:
+        return None
+    return (f"note: train.total_env_steps={cfg.train.total_env_steps} rounds up to whole chunks of "
+            f"train.chunk_iterations x train.num_envs = {steps_per_chunk(cfg)} env steps: this trains {trained}")
+
+
 def _crossed(prev_steps: int, steps: int, every: int) -> bool:
     return steps // every > prev_steps // every
 

@@ -16,6 +16,7 @@ import dataclasses
 import itertools
 import json
 import os
+import sys
 from typing import Any, Mapping
 
 import jax
@@ -193,6 +194,8 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
         # the group's structural keys (algo.name) come from its grid points, not the top level
         base = dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, name=group_cfg.algo.name))
         program_out = os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out
+        if len(groups) > 1:  # its memory plan and compile lines follow
+            print(f"{program_out}: {len(idx)} runs of {group_cfg.algo.name} in one program", file=sys.stderr)
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
             hyperparams_from_config, batched=True,

@@ -200,7 +200,9 @@ def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
     "args, message",
     [
         (["--run", "configs"], "not a run folder (no config.yaml)"),
+        (["--run", "SMOKE", "--run", "SMOKE/"], "given twice; give each run (or sweep) once"),
         (["--trajectories", "ellipse,circle"], "--trajectories: unknown circle"),
+        (["--trajectories", ""], "--trajectories: none given; choose from"),
         (["--episodes", "0"], "--episodes: must be > 0"),
         (["--disturbance", "0,-1"], "--disturbance: magnitudes must be >= 0"),
         (["--disturbance", "a,b"], "--disturbance: cannot read"),
@@ -211,6 +213,7 @@ def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
 )
 def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args, message):
     run, _ = smoke_run
+    args = [a.replace("SMOKE", str(run)) for a in args]
     base = [] if args[0] == "--run" else ["--run", str(run)]
     out = tmp_path / "never"
     assert evaluate.main([*base, *args, "--out", str(out), "--no-progress"]) == 2

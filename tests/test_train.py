@@ -39,6 +39,21 @@ def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
     assert "done:" in proc.stdout
 
 
+def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
+    import dataclasses
+
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.runner import length_note
+
+    _, proc = smoke_run
+    assert "training cmsac on tray_balance/ellipse" in proc.stderr and "note:" not in proc.stderr  # 1,600: 4 chunks
+    cfg = config_lib.load(os.path.join(smoke_run[0], "config.yaml"))
+    short = dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, total_env_steps=10))
+    assert length_note(short).endswith("= 400 env steps: this trains 400")
+    nearly = dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, total_env_steps=1500))
+    assert length_note(nearly) is None  # 1,600 is within 10%
+
+
 def test_existing_run_folder_is_refused(smoke_run):
     out, _ = smoke_run
     before = (out / "metrics.jsonl").read_text()
