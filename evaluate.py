@@ -113,6 +113,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
     runs, named SWEEP/run-NNN; a name that comes twice gets its position in front (0:NAME).
     Also, per sweep, its axes and each run's name and grid settings."""
+    from cmsac_jax.runner import sweep_of
     from cmsac_jax.sweep import grid
 
     runs, sweeps = [], []
@@ -120,7 +121,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
         cfg = read_run_config(path)
         name = os.path.basename(os.path.normpath(path))
         parent = os.path.dirname(os.path.normpath(path))
-        if name.startswith("program-") and os.path.isfile(os.path.join(parent, "sweep.json")):
+        if name.startswith("program-") and sweep_of(path) is not None:
             raise EvalError(f"--run {path}: holds one program's training state of the sweep {parent}, not runs; "
                             f"evaluate the sweep (--run {parent}) or its runs ({parent}/run-000 ...)")
         if not cfg.sweep.axes:
