@@ -302,9 +302,12 @@ def summarize(per_episode: dict) -> dict:
 def write_markdown(result: dict, path: str) -> None:
     lines = ["# Evaluation", ""]
     runs = result["runs"]
-    lines += ["| run | step | training path | algo |", "|---|---|---|---|"]
+    swept = any("settings" in r for r in runs.values())  # a sweep's runs: their grid points as a column
+    lines += ["| run | step | training path | algo |" + (" sweep settings |" if swept else ""),
+              "|---|---|---|---|" + ("---|" if swept else "")]
     for name, r in runs.items():
-        lines.append(f"| {name} | {r['step']} | {r['trained_on']} | {r['algo']} |")
+        settings = ", ".join(f"{k}={v}" for k, v in r.get("settings", {}).items()) or "-"
+        lines.append(f"| {name} | {r['step']} | {r['trained_on']} | {r['algo']} |" + (f" {settings} |" if swept else ""))
     lines += ["", "## Per trajectory (mean ± std over episodes; rewards are sum r / T)", "",
               "| trajectory | run | target reward | lift reward | on-target ratio | episode length | terminations |",
               "|---|---|---|---|---|---|---|"]
@@ -601,6 +604,9 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     bar.close()
     if video_note:
         result["video_skipped"] = video_note
+    for sweep in sweeps:  # a sweep's run is told from its neighbours by its grid point
+        for member in sweep["runs"]:
+            result["runs"][member["run"]]["settings"] = member["settings"]
     groups = [g for sweep in sweeps for g in evaluation_over_seeds(sweep, result["runs"], trajectories)]
     if groups:
         result["over_seeds"] = groups

@@ -84,6 +84,11 @@ def test_a_sweep_over_seeds_is_summarized_over_its_seeds(evaluated):
     (group,) = result["over_seeds"]  # one setting of the other axes (there are none)
     assert group["sweep"] == "seeds" and group["seeds"] == [0, 1] and group["settings"] == {}
     assert group["runs"] == ["seeds/run-000", "seeds/run-001"]
+    # each of the sweep's runs carries its grid point, in eval.json and in eval.md's runs table
+    assert [result["runs"][r].get("settings") for r in result["runs"]] == [None, None, {"seed": 0}, {"seed": 1}]
+    rows = [line for line in (out / "eval.md").read_text().splitlines() if line.endswith(" |")][:5]  # no "---|"
+    assert rows[0].endswith("| algo | sweep settings |")
+    assert [r.rsplit("|", 2)[1].strip() for r in rows[1:]] == ["-", "-", "seed=0", "seed=1"]
     members = [result["runs"][r] for r in group["runs"]]
     for t in ("ellipse", "square"):
         values = [m["trajectories"][t]["target_reward_mean"] for m in members]
