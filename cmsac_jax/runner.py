@@ -29,7 +29,6 @@ from typing import Any, Callable, Mapping, Sequence
 
 import jax
 import numpy as np
-import yaml
 
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
@@ -125,12 +124,12 @@ def sweep_of(folder: str) -> str | None:
     parent = os.path.dirname(os.path.normpath(folder))
     if not re.fullmatch(r"run-\d+|program-.+", os.path.basename(os.path.normpath(folder))):
         return None
-    try:
-        with open(os.path.join(parent, "config.yaml")) as f:
-            raw = yaml.safe_load(f)
-    except (OSError, yaml.YAMLError):
+    try:  # the config reader's own YAML rules, `sweep: {seed: [...]}` shorthand included
+        raw = config_lib.load_raw(os.path.join(parent, "config.yaml"))
+    except (config_lib.ConfigError, OSError):
         return None
-    return parent if isinstance(raw, dict) and ((raw.get("sweep") or {}).get("axes")) else None
+    sweep = raw.get("sweep")
+    return parent if isinstance(sweep, Mapping) and sweep.get("axes") else None
 
 
 def check_not_sweep_part(out: str) -> None:
@@ -319,7 +318,6 @@ def train_runs(
 
     root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
-    restored = None
     try:  # a refusal, or a run already at its length, closes the checkpointer before anything is written
         restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings)) if resume else None
         if restored is not None:
