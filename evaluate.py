@@ -52,7 +52,7 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
-    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step)")
+    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets its parent folder's name in front)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
@@ -107,6 +107,15 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
         if not os.path.isfile(os.path.join(run, "config.yaml")):
             raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
     return trajectories, mags, _video_size(args.video_size)
+
+
+def default_names(paths: list[str]) -> list[str]:
+    """The --run folders' names for the default --out: each folder's own name; where two share it,
+    its parent's name in front (a-run-000, b-run-000); where that is shared too, its position."""
+    parts = [os.path.normpath(os.path.abspath(p)).split(os.sep) for p in paths]
+    names = [p[-1] for p in parts]
+    names = [f"{p[-2]}-{n}" if names.count(n) > 1 and len(p) > 1 and p[-2] else n for p, n in zip(parts, names)]
+    return [f"{i}-{n}" if names.count(n) > 1 else n for i, n in enumerate(names)]
 
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
@@ -485,7 +494,7 @@ def main(argv=None) -> int:
             if len(args.run) == 1:
                 out = os.path.join(args.run[0], "eval" if args.step is None else f"eval-{args.step}")
             else:
-                out = os.path.join("evals", "-vs-".join(os.path.basename(os.path.normpath(r)) for r in args.run)
+                out = os.path.join("evals", "-vs-".join(default_names(args.run))
                                    + ("" if args.step is None else f"-{args.step}"))
         if os.path.exists(out):
             raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")

@@ -14,8 +14,10 @@ Where it lives:
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
+import threading
 
 ENV_VAR = "CMSAC_COMPILE_CACHE"
 OFF = ("off", "0", "false", "no", "none")
@@ -49,3 +51,45 @@ def enable() -> str | None:
         return None
     jax.config.update("jax_compilation_cache_dir", folder)
     return folder
+
+
+class CacheCount:
+    """How many compilations asked the persistent cache, and how many it answered."""
+
+    def __init__(self):
+        self.requests, self.hits = 0, 0
+        self._lock = threading.Lock()
+
+    def _on_event(self, event: str, **_) -> None:
+        if event in (_REQUEST, _HIT):
+            with self._lock:
+                if event == _REQUEST:
+                    self.requests += 1
+                else:
+                    self.hits += 1
+
+    def message(self, what: str, seconds: float, programs: int) -> str:
+        """The line that reports compiling `programs` programs: 'loaded WHAT from the compilation
+        cache' when the cache answered every one, else 'compiled WHAT', with how many it answered."""
+        if self.hits >= programs > 0:
+            return f"loaded {what} from the compilation cache in {seconds:.1f} s"
+        note = f" ({self.hits} of {programs} from the compilation cache)" if self.hits else ""
+        return f"compiled {what} in {seconds:.1f} s{note}"
+
+
+_REQUEST = "/jax/compilation_cache/compile_requests_use_cache"
+_HIT = "/jax/compilation_cache/cache_hits"
+
+
+@contextlib.contextmanager
+def counting():
+    """Counts the persistent cache's answers to the compilations made inside the block (from any
+    thread), through JAX's monitoring events."""
+    import jax.monitoring
+
+    count = CacheCount()
+    jax.monitoring.register_event_listener(count._on_event)
+    try:
+        yield count
+    finally:
+        jax.monitoring.unregister_event_listener(count._on_event)

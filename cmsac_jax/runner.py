@@ -30,6 +30,7 @@ from typing import Any, Callable, Mapping, Sequence
 import jax
 import numpy as np
 
+from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer, CheckpointError
@@ -362,9 +363,10 @@ def train_runs(
     # Every program the loop calls, compiled at once before it starts (after a restore, whose
     # shape check must refuse a mismatched config before any compilation).
     programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
-    compiled, compile_s = compile_programs(programs)
+    with compile_cache.counting() as cache:
+        compiled, compile_s = compile_programs(programs)
     run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
-    print(f"compiled the training and evaluation programs in {compile_s:.1f} s", file=sys.stderr)
+    print(cache.message("the training and evaluation programs", compile_s, len(programs)), file=sys.stderr)
     if state is None:
         state = init(*init_args)
         for r in runs:

@@ -166,6 +166,13 @@ def test_a_runs_cells_are_its_paths_then_its_training_path_under_each_magnitude(
         ("square", 0.0), ("ellipse", 0.0), ("ellipse", 10.0)]
 
 
+def test_default_output_names_keep_runs_of_the_same_name_apart():
+    assert evaluate.default_names(["runs/a", "runs/b"]) == ["a", "b"]
+    assert evaluate.default_names(["runs/x/run-000", "runs/y/run-000", "runs/x/run-001"]) == [
+        "x-run-000", "y-run-000", "run-001"]
+    assert evaluate.default_names(["a/x/run-000", "b/x/run-000"]) == ["0-x-run-000", "1-x-run-000"]
+
+
 @pytest.fixture(scope="module")
 def tray_env():
     return envs.make("tray_balance", trajectory="ellipse", episode_length=T)

@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import shutil
 
 import jax
@@ -35,7 +36,10 @@ def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
     assert summary["env_steps"] == 1600 and "eval/target_reward" in summary["final"]
     assert summary["compile_s"] > 0  # compiled ahead of the loop, timed apart from it
     assert "--xla_gpu_command_buffer_scheduling_mode=CONCURRENT" in summary["xla_flags"]  # gpu_graphs, by default
-    assert "compiled the training and evaluation programs in" in proc.stderr
+    # 'compiled ... in N s', or 'loaded ... from the compilation cache in N s' when a rerun of the
+    # suite finds every program in its cache
+    assert re.search(r"^(compiled|loaded) the training and evaluation programs (from the compilation cache )?in "
+                     r"[0-9.]+ s", proc.stderr, re.M)
     assert "done:" in proc.stdout
 
 
