@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import shutil
 import sys
@@ -99,8 +100,9 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     if args.episodes <= 0:
         raise EvalError(f"--episodes: must be > 0, got {args.episodes}")
     mags = list(dict.fromkeys(_parse_list(args.disturbance, float, "disturbance")))
-    if any(m < 0 for m in mags):
-        raise EvalError(f"--disturbance: magnitudes must be >= 0, got {args.disturbance}")
+    if not all(math.isfinite(m) and m >= 0 for m in mags):
+        raise EvalError(f"--disturbance: magnitudes must be finite numbers >= 0, got {args.disturbance}")
+    mags.sort()  # the robustness table and curves run from the smallest magnitude up
     for i, run in enumerate(args.run):
         if os.path.realpath(run) in map(os.path.realpath, args.run[:i]):
             raise EvalError(f"--run {run}: given twice; give each run (or sweep) once")
@@ -372,7 +374,7 @@ def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[
     return lines
 
 
-def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
+def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, ...] = ()) -> list[str]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -420,7 +422,7 @@ def plot_results(result: dict, metrics: dict, out: str) -> list[str]:
 
     if any(metrics.values()):
         files.append(os.path.join(out, "learning_curves.png"))
-        plot_learning_curves(metrics, files[-1])
+        plot_learning_curves(metrics, files[-1], phase_names)
     return files
 
 
@@ -623,7 +625,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
         json.dump(result, f, indent=2)
     write_markdown(result, os.path.join(out, "eval.md"))
     metrics = {r.name: read_metrics(os.path.join(r.path, "metrics.jsonl")) for r in runs}
-    plot_results(result, metrics, out)
+    env_names = {r.cfg.env.name for r in runs}
+    plot_results(result, metrics, out, envs.phase_names(env_names.pop()) if len(env_names) == 1 else ())
     print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation program{'s' * (len(programs) != 1)} "
           f"for {len(runs)} run{'s' * (len(runs) != 1)}: runs with the same env and networks share one)")
     for name, r in result["runs"].items():

@@ -109,7 +109,7 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--batch-sizes", default="64,1024,16384", help="comma-separated env copies per row")
     ap.add_argument("--steps", type=int, default=200, help="timed control steps per row (one lax.scan)")
-    ap.add_argument("--trajectory", default="ellipse", help="the target path the env follows (ellipse, square, triangle)")
+    ap.add_argument("--trajectory", default="ellipse", help="the target path the env follows (ellipse, s_curve, square, triangle)")
     ap.add_argument("--env-set", action="append", default=[], metavar="KEY=VALUE",
                     help="env config override, e.g. ik_iterations=1 (repeatable)")
     ap.add_argument("--out", default=None, help="write results as JSON here")

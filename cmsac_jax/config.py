@@ -195,6 +195,13 @@ def convert(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected true or false, got {value!r}")
         return value
     if tp is int:
+        if isinstance(value, str):  # 1e6, 22.5e6: YAML reads them as strings
+            try:
+                value = float(value)
+            except ValueError:
+                pass
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{key}: expected an integer, got {value!r}")
         return value
@@ -232,7 +239,13 @@ def from_dict(cls: type, data: Any, prefix: str = "") -> Any:
     kwargs = {}
     for k, v in data.items():
         kwargs[k] = convert(hints[k], v, f"{prefix}.{k}" if prefix else k)
-    return cls(**kwargs)
+    try:
+        return cls(**kwargs)
+    except ValueError as e:  # a class's own range checks (the env's params): named by their key
+        key, _, rest = str(e).partition(" ")
+        if key in names and rest:
+            raise ConfigError(f"{prefix}.{key}: {rest}" if prefix else f"{key}: {rest}") from None
+        raise ConfigError(f"{prefix or 'config'}: {e}") from None
 
 
 def to_dict(obj: Any) -> Any:
@@ -348,6 +361,9 @@ def validate(cfg: Config) -> None:
     need(t.update_unroll > 0 and t.updates_per_step % t.update_unroll == 0, "train.update_unroll",
          f"must be > 0 and divide train.updates_per_step={t.updates_per_step}, got {t.update_unroll}")
     need(t.learning_starts >= 0, "train.learning_starts", f"must be >= 0, got {t.learning_starts}")
+    need(t.learning_starts < t.total_env_steps, "train.learning_starts",
+         f"must be below train.total_env_steps={t.total_env_steps}, got {t.learning_starts}: the run would end "
+         f"before its first update; lower it or train longer")
     need(t.buffer_capacity >= t.num_envs, "train.buffer_capacity",
          f"must hold at least one step of every copy (train.num_envs={t.num_envs}), got {t.buffer_capacity}")
     need(t.buffer_capacity >= a.batch_size, "train.buffer_capacity",

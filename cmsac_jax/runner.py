@@ -296,6 +296,7 @@ def train_runs(
     runs = [Run(o, c) for o, c in zip(run_outs, run_cfgs)]
 
     trainer = make_trainer(base_cfg, env)
+    phases = tuple(getattr(env, "phase_names", ()))  # the learning curves' labels
     hps = [hyperparams_from_config(c.algo) for c in run_cfgs]
     seeds = [jax.random.PRNGKey(c.train.seed) for c in run_cfgs]
     init_keys = [jax.random.split(k)[0] for k in seeds]
@@ -344,7 +345,7 @@ def train_runs(
     if restored is not None:
         if start_chunk >= num_chunks(base_cfg):
             root_ckpt.close()
-            return _already_trained(out, runs, state, step, base_cfg, plot)
+            return _already_trained(out, runs, state, step, base_cfg, plot, phases)
         print(f"resuming {out} from env step {step}", file=sys.stderr)
     elif resume:
         print(f"{out} has no checkpoint yet (stopped before its first save): training from the start",
@@ -438,23 +439,24 @@ def train_runs(
         bar.close()
         _close_all(checkpointers, raise_first=finished)  # after a loop error, that error is the one to see
 
-    summaries = [_write_summary(r, compile_s, plot) for r in runs]
+    summaries = [_write_summary(r, compile_s, plot, phases) for r in runs]
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 
-def _write_summary(r: Run, compile_s: float | None, plot: bool) -> dict:
+def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence[str] = ()) -> dict:
     """summary.json (and the learning curve) of a run from its metrics rows."""
     # the XLA flags the programs ran under (gpu_graphs), so timings of two runs can be compared
     s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
     with open(os.path.join(r.out, "summary.json"), "w") as f:
         json.dump(s, f, indent=2)
     if plot:
-        plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"))
+        plot_learning_curves({os.path.basename(r.out.rstrip("/")): r.rows}, os.path.join(r.out, "learning_curve.png"),
+                             phases)
     return s
 
 
 def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,
-                     plot: bool) -> RunResult:
+                     plot: bool, phases: Sequence[str] = ()) -> RunResult:
     """A resume of a run whose latest checkpoint is at or past train.total_env_steps: nothing is
     compiled and no file is rewritten. Only a summary.json that a kill after the last save left
     unwritten is written now (its compile_s is then unknown)."""
@@ -467,7 +469,7 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: 
             with open(path) as f:
                 summaries.append(json.load(f))
         else:
-            summaries.append(_write_summary(r, None, plot))
+            summaries.append(_write_summary(r, None, plot, phases))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 
@@ -528,8 +530,12 @@ def run_summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
     }
 
 
-def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
-    """Eval returns per phase, constraint estimates against thresholds, and phase fractions."""
+def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names: Sequence[str] = ()) -> None:
+    """Eval returns per phase, constraint estimates against thresholds, and phase fractions.
+
+    The last two panels show only runs with constraint phases (C-MSAC: a run whose metrics have
+    thresholds); an MSAC run's single critic set is no phase of the task. phase_names label the
+    phases by index (phase 0 (lift))."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -540,9 +546,17 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
         ("J/phase", "constraint estimate J_k (dashed: threshold d_k)"),
         ("phase_fraction/phase", "fraction of updates per phase"),
     ]
+
+    def label(run: str, phase: str) -> str:
+        i = int(re.search(r"[0-9]+$", phase).group())  # return_phase1, phase1 -> 1
+        text = f"phase {i} ({phase_names[i]})" if i < len(phase_names) else f"phase {i}"
+        return f"{run}: {text}" if len(runs) > 1 else text
+
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6))
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
+            if not prefix.startswith("eval/") and not any(k.startswith("threshold/") for r in rows for k in r):
+                continue  # MSAC: no constraint phases to estimate or select
             for k in sorted({k for r in rows for k in r if k.startswith(prefix)}):
                 pts = [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
                        and (not k.startswith("eval/") or r.get("eval/env_steps", r["env_steps"]) == r["env_steps"])]
@@ -550,7 +564,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
                     continue
                 x, y = zip(*pts)
                 phase = k.split("/")[-1]
-                (line,) = ax.plot(x, y, label=f"{name} {phase}" if len(runs) > 1 else phase)
+                (line,) = ax.plot(x, y, label=label(name, phase))
                 if prefix == "J/phase":
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
@@ -558,7 +572,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str) -> None:
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("env steps")
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=7)
+            ax.legend(fontsize=7, loc="best")
+        elif not prefix.startswith("eval/"):
+            ax.text(0.5, 0.5, "no constraint phases (MSAC)", ha="center", va="center", transform=ax.transAxes,
+                    fontsize=8, color="0.4")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -33,6 +33,11 @@ def _lookup(name: str):
     return _ENVS[name]
 
 
+def phase_names(name: str) -> tuple[str, ...]:
+    """What each of the env's phases is, by index (tray_balance: lift, target)."""
+    return tuple(_lookup(name)[0].phase_names)
+
+
 def config_class(name: str) -> type:
     """The frozen dataclass of every parameter ``make(name, ...)`` accepts."""
     return _lookup(name)[1]

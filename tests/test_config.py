@@ -58,6 +58,9 @@ def test_sweep_values_are_typed_as_their_keys():
         ("algo.name=ppo", "algo.name: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
         ("algo.critic_update=some", "algo.critic_update: 'some' is not allowed; choose one of 'selected', 'all'"),
         ("algo.gamma=1.5", "algo.gamma: must be in (0, 1), got 1.5"),
+        ("train.learning_starts=200000", "train.learning_starts: must be below train.total_env_steps=200000, got "
+                                         "200000: the run would end before its first update"),
+        ("train.total_env_steps=1e6x", "train.total_env_steps: expected an integer, got '1e6x'"),
         ("train.num_envs=0", "train.num_envs: must be > 0, got 0"),
         ("algo.hidden_sizes=[32,x]", "algo.hidden_sizes[1]: expected an integer"),
         ("train.buffer_capacity=10", "train.buffer_capacity: must hold at least one step of every copy"),
@@ -72,6 +75,29 @@ def test_sweep_values_are_typed_as_their_keys():
 def test_bad_values_name_the_key(override, message):
     with pytest.raises(ConfigError) as e:
         config_lib.load(None, [override])
+    assert message in str(e.value)
+
+
+def test_integers_may_be_written_as_whole_floats():
+    """22.5e6 env steps, as the paper writes them (YAML reads 22.5e6 as a string)."""
+    cfg = config_lib.load(None, ["train.total_env_steps=22.5e6", "train.num_envs=64.0"])
+    assert cfg.train.total_env_steps == 22_500_000 and isinstance(cfg.train.total_env_steps, int)
+    assert cfg.train.num_envs == 64 and isinstance(cfg.train.num_envs, int)
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("env.params.episode_length=0", "env.params.episode_length: must be > 0, got 0"),
+        ("env.params.ellipse_axis_max=0.5", "env.params.ellipse_axis_max: 0.5 leaves less than two ball radii"),
+        ("env.params.ellipse_axis_min=0.4", "env.params: need 0 < ellipse_axis_min <= ellipse_axis_max"),
+    ],
+)
+def test_the_envs_own_range_checks_are_config_errors_named_by_key(override, message):
+    import envs
+
+    with pytest.raises(ConfigError) as e:
+        config_lib.build(config_lib.load_raw(None, [override]), envs.config_class("tray_balance"))
     assert message in str(e.value)
 
 
