@@ -12,7 +12,8 @@ Shapes: N = train.num_envs, A = num_agents, P = learner phases, K = env phases, 
 loss/critic, loss/actor, loss/alpha, q/mean, entropy, alpha/agent{i}, J/phase{k} (mean over
 agents), phase_fraction/phase{k} (share of agent-updates that selected phase k),
 threshold/phase{k} (constraint phases only), train/return_phase{k} (mean over episodes completed
-in the chunk of sum_t r_k / T; NaN if none), train/episodes, env_steps, updates (totals so far).
+in the chunk of sum_t r_k / T; NaN if none), train/episode_length (their mean length in steps; NaN
+if none), train/episodes, env_steps, updates (totals so far).
 """
 
 from __future__ import annotations
