@@ -571,11 +571,14 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                         ax.axhline(thr[-1], ls="--", color=line.get_color(), lw=0.8)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("env steps")
-        if ax.get_legend_handles_labels()[0]:
+        handles = ax.get_legend_handles_labels()[0]
+        if len(handles) > 4:  # several runs: below the panel, where it hides no curve
+            ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)
+        elif handles:
             ax.legend(fontsize=7, loc="best")
         elif not prefix.startswith("eval/"):
             ax.text(0.5, 0.5, "no constraint phases (MSAC)", ha="center", va="center", transform=ax.transAxes,
                     fontsize=8, color="0.4")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, bbox_inches="tight")  # with the legends below the panels
     plt.close(fig)
