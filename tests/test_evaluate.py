@@ -173,6 +173,12 @@ def test_default_output_names_keep_runs_of_the_same_name_apart():
     assert evaluate.default_names(["a/x/run-000", "b/x/run-000"]) == ["0-x-run-000", "1-x-run-000"]
 
 
+def test_magnitudes_are_taken_once_each_from_the_smallest_up(tmp_path):
+    (tmp_path / "config.yaml").write_text("")  # what validate_args looks for in a run folder
+    args = evaluate.parse_args(["--run", str(tmp_path), "--disturbance", "20,0,10,0"])
+    assert evaluate.validate_args(args)[1] == [0.0, 10.0, 20.0]
+
+
 @pytest.fixture(scope="module")
 def tray_env():
     return envs.make("tray_balance", trajectory="ellipse", episode_length=T)
