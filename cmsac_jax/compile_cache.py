@@ -54,19 +54,16 @@ def enable() -> str | None:
 
 
 class CacheCount:
-    """How many compilations asked the persistent cache, and how many it answered."""
+    """How many compilations the persistent cache answered."""
 
     def __init__(self):
-        self.requests, self.hits = 0, 0
+        self.hits = 0
         self._lock = threading.Lock()
 
     def _on_event(self, event: str, **_) -> None:
-        if event in (_REQUEST, _HIT):
+        if event == _HIT:
             with self._lock:
-                if event == _REQUEST:
-                    self.requests += 1
-                else:
-                    self.hits += 1
+                self.hits += 1
 
     def message(self, what: str, seconds: float, programs: int) -> str:
         """The line that reports compiling `programs` programs: 'loaded WHAT from the compilation
@@ -77,7 +74,6 @@ class CacheCount:
         return f"compiled {what} in {seconds:.1f} s{note}"
 
 
-_REQUEST = "/jax/compilation_cache/compile_requests_use_cache"
 _HIT = "/jax/compilation_cache/cache_hits"
 
 

@@ -195,23 +195,14 @@ def convert(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected true or false, got {value!r}")
         return value
     if tp is int:
-        if isinstance(value, str):  # 1e6, 22.5e6: YAML reads them as strings
-            try:
-                value = float(value)
-            except ValueError:
-                pass
+        value = _yaml_number(value)  # 22.5e6 env steps
         if isinstance(value, float) and value.is_integer():
             value = int(value)
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(f"{key}: expected an integer, got {value!r}")
         return value
     if tp is float:
-        if isinstance(value, str):
-            # YAML 1.1 reads `1e-3` (no dot) as a string.
-            try:
-                value = float(value)
-            except ValueError:
-                pass
+        value = _yaml_number(value)
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{key}: expected a number, got {value!r}")
         return float(value)
@@ -220,6 +211,17 @@ def convert(tp: Any, value: Any, key: str) -> Any:
             raise ConfigError(f"{key}: expected a string, got {value!r}")
         return value
     raise TypeError(f"unsupported config type {tp!r} at {key}")
+
+
+def _yaml_number(value: Any) -> Any:
+    """A number that YAML 1.1 read as a string (`1e-3`, `22.5e6`: an exponent without a dot or a
+    sign) as a float; anything else as it is."""
+    if isinstance(value, str):
+        try:
+            return float(value)
+        except ValueError:
+            pass
+    return value
 
 
 def from_dict(cls: type, data: Any, prefix: str = "") -> Any:

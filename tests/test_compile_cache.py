@@ -37,7 +37,7 @@ def test_programs_land_in_the_chosen_folder_and_a_later_process_loads_them(tmp_p
 def test_cache_count_message_names_what_the_cache_answered():
     c = compile_cache.CacheCount()
     assert c.message("the programs", 2.04, 3) == "compiled the programs in 2.0 s"
-    c.requests, c.hits = 3, 2
+    c.hits = 2
     assert c.message("the programs", 2.04, 3) == "compiled the programs in 2.0 s (2 of 3 from the compilation cache)"
     c.hits = 3
     assert c.message("the programs", 2.04, 3) == "loaded the programs from the compilation cache in 2.0 s"
