@@ -62,7 +62,35 @@ def load_config(args):
         raise config_lib.ConfigError(
             f"env.trajectory: {cfg.env.trajectory!r} is not a trajectory; choose one of {', '.join(envs.TRAJECTORIES)}"
         )
+    extra = cfg.train.eval_trajectories
+    for t in extra:
+        if t not in envs.TRAJECTORIES:
+            raise config_lib.ConfigError(
+                f"train.eval_trajectories: {t!r} is not a trajectory; choose from {', '.join(envs.TRAJECTORIES)}")
+        if t == cfg.env.trajectory:
+            raise config_lib.ConfigError(
+                f"train.eval_trajectories: {t!r} is the training path, evaluated as eval/... already; drop it")
+    if len(set(extra)) != len(extra):
+        raise config_lib.ConfigError(f"train.eval_trajectories: {list(extra)} names a path twice; name each once")
     return cfg, path
+
+
+def trainer_factory(cfg, env):
+    """make_trainer, evaluating on train.eval_trajectories too (eval/<path>/...) when it names any."""
+    import envs
+    from cmsac_jax.training import make_trainer
+
+    if not cfg.train.eval_trajectories:
+        return make_trainer
+    names = (cfg.env.trajectory, *cfg.train.eval_trajectories)
+    variants = (envs.from_config(cfg.env, names), names)
+    return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
+
+
+def report_aliases(cfg) -> dict:
+    """TRAY_ALIASES, and the same names under eval/<path>/ for each of train.eval_trajectories."""
+    return TRAY_ALIASES | {f"eval/{t}/{k[len('eval/'):]}": f"eval/{t}/{v[len('eval/'):]}"
+                           for t in cfg.train.eval_trajectories for k, v in TRAY_ALIASES.items()}
 
 
 def main(argv=None) -> int:
@@ -94,7 +122,9 @@ def main(argv=None) -> int:
         import envs
 
         env = envs.from_config(cfg.env)
-        from cmsac_jax.training import Hyperparams, make_trainer
+        from cmsac_jax.training import Hyperparams
+
+        make_trainer, aliases = trainer_factory(cfg, env), report_aliases(cfg)
 
         if cfg.sweep.axes:
             points = sweep_lib.grid(cfg)
@@ -108,10 +138,10 @@ def main(argv=None) -> int:
             print(note, file=sys.stderr)
         if cfg.sweep.axes:
             result = sweep_lib.train_sweep(cfg, env, out, make_trainer, Hyperparams.from_config,
-                                           resume=args.resume, aliases=TRAY_ALIASES, progress=not args.no_progress)
+                                           resume=args.resume, aliases=aliases, progress=not args.no_progress)
         else:
             result = train_run(cfg, env, out, make_trainer, Hyperparams.from_config, resume=args.resume,
-                               aliases=TRAY_ALIASES, progress=not args.no_progress)
+                               aliases=aliases, progress=not args.no_progress)
     except (config_lib.ConfigError, RunError, CheckpointError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -125,7 +155,9 @@ def main(argv=None) -> int:
             print("\nstopped (Ctrl-C) before the run folder was written", file=sys.stderr)
         return 130
     final = result.summary.get("final", {})
+    paths = [f"eval/{t}/target_reward" for t in cfg.train.eval_trajectories]
     shown = {k: final[k] for k in sorted(final) if k in TRAY_ALIASES or k.startswith("eval/return")}
+    shown |= {k: final[k] for k in paths if k in final}
     sweep = result.summary.get("sweep")
     where = f"{out} (best of {sweep['num_runs']} by {sweep['sorted_by']}: {sweep['runs'][0]['run']})" if sweep else out
     print(f"done: {where}  " + "  ".join(f"{k}={v:.4g}" for k, v in shown.items() if v is not None))

@@ -3,7 +3,8 @@ r"""Learning curves of runs side by side, to check that a speed change did not c
 Reads each run's metrics.jsonl (a run folder, or the file itself) and prints, per run: the env
 step where J_lift first reached its threshold d, the share of phase-1 updates after
 --after-steps, and the mean of the last --last in-training evaluations (never the untrained one
-at step 0, which counts only in a run that has no other); with --plot, the eval
+at step 0, which counts only in a run that has no other), with the target reward on each path of
+train.eval_trajectories for a run that has them; with --plot, the eval
 lift and target rewards and J_lift against env steps.
 
   python benchmarks/compare_runs.py "before=docs/bench/h100-2026-12-14/paper_run_before_metrics.jsonl" \
@@ -22,6 +23,7 @@ from __future__ import annotations
 import glob
 import json
 import os
+import re
 import sys
 
 import numpy as np
@@ -80,6 +82,9 @@ def summary(rows: list[dict], last: int, after_steps: float) -> dict:
            "phase1_share_after": float(np.mean(late)) if late else None,
            "evaluations_averaged": len(tail)}  # fewer than --last when the run has fewer evaluations
     out.update({f"last{last}_mean/{k}": float(np.mean([r[k] for r in tail])) for k in EVAL_KEYS})
+    # a run evaluated on other paths as well (train.eval_trajectories): their target reward too
+    paths = sorted({k for r in tail for k in r if re.fullmatch(r"eval/[^/]+/target_reward", k)})
+    out.update({f"last{last}_mean/{k}": float(np.mean([r[k] for r in tail if k in r])) for k in paths})
     return out
 
 
@@ -89,8 +94,8 @@ def group_summary(members: list[dict]) -> dict:
     out = {"runs": len(members), "runs_reaching_d": len(reached),
            "J_lift_reaches_d_at_mean": float(np.mean(reached)) if reached else None,
            "evaluations_averaged": min(m["evaluations_averaged"] for m in members)}
-    for k in members[0]:
-        values = [m[k] for m in members if m[k] is not None]
+    for k in dict.fromkeys(k for m in members for k in m):
+        values = [m[k] for m in members if m.get(k) is not None]
         if k not in ("J_lift_reaches_d_at", "evaluations_averaged") and values:
             out[f"{k} mean"] = float(np.mean(values))
             out[f"{k} std"] = float(np.std(values, ddof=1)) if len(values) > 1 else None  # sample std

@@ -97,6 +97,9 @@ class TrainConfig:
     # Evaluation, logging and checkpointing happen at chunk boundaries, every so many env steps.
     eval_every: int = 50_000
     eval_episodes: int = 100
+    # Paths evaluated besides the training one (unseen ones: [square, triangle]), the same episodes
+    # of each in the same program, reported as eval/<path>/... (train.py; docs/environment.md).
+    eval_trajectories: tuple[str, ...] = ()
     checkpoint_every: int = 50_000
     keep_checkpoints: int = 3
     # How many of an iteration's updates_per_step gradient updates one loop body holds

@@ -57,12 +57,12 @@ def _to_python(x: Any) -> Any:
 
 
 # What a resumed run may change: how long it trains, where it runs, and when Python evaluates
-# and checkpoints. Everything else (the learner, its hyperparameters, the env, the sweep's
+# and checkpoints, and on which paths besides the training one. Everything else (the learner, its hyperparameters, the env, the sweep's
 # axes) comes back from the checkpoint, so a resume that changed it would train on with the
 # old values while its config.yaml said otherwise.
 RESUME_MAY_CHANGE = (
     "train.total_env_steps", "train.devices", "train.run_devices", "train.eval_every",
-    "train.eval_episodes", "train.checkpoint_every", "train.keep_checkpoints",
+    "train.eval_episodes", "train.eval_trajectories", "train.checkpoint_every", "train.keep_checkpoints",
 )
 
 
@@ -535,7 +535,9 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
 
     The last two panels show only runs with constraint phases (C-MSAC: a run whose metrics have
     thresholds); an MSAC run's single critic set is no phase of the task. phase_names label the
-    phases by index (phase 0 (lift))."""
+    phases by index (phase 0 (lift)). Runs evaluated on variants of their env as well
+    (eval/<variant>/..., train.eval_trajectories) get a fourth panel: the last phase's return
+    on each variant, against the env trained on (dashed)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -552,14 +554,34 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         text = f"phase {i} ({phase_names[i]})" if i < len(phase_names) else f"phase {i}"
         return f"{run}: {text}" if len(runs) > 1 else text
 
+    # evaluation variants besides the training env (train.eval_trajectories: eval/<path>/...): the
+    # last phase's return on each, the training env's own first (dashed)
+    variant = re.compile(r"eval/([^/]+)/return_phase([0-9]+)$")
+    last = max((int(m.group(2)) for rows in runs.values() for r in rows for m in [variant.match(k) for k in r] if m),
+               default=None)
+    if last is not None:
+        named = f" ({phase_names[last]})" if last < len(phase_names) else ""
+        panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on other variants"))
+
+    def points(rows, k):
+        return [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
+                and (not k.startswith("eval/") or r.get("eval/env_steps", r["env_steps"]) == r["env_steps"])]
+
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6))
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
+            if prefix == "eval/variants":
+                keys = sorted({k for r in rows for k in r if variant.match(k) and k.endswith(f"phase{last}")})
+                for k in [f"eval/return_phase{last}"] * bool(keys) + keys:
+                    what = k.split("/")[1] if k.count("/") == 2 else "trained on"
+                    if points(rows, k):
+                        ax.plot(*zip(*points(rows, k)), ls="--" if k.count("/") == 1 else "-",
+                                label=f"{name}: {what}" if len(runs) > 1 else what)
+                continue
             if not prefix.startswith("eval/") and not any(k.startswith("threshold/") for r in rows for k in r):
                 continue  # MSAC: no constraint phases to estimate or select
             for k in sorted({k for r in rows for k in r if k.startswith(prefix)}):
-                pts = [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
-                       and (not k.startswith("eval/") or r.get("eval/env_steps", r["env_steps"]) == r["env_steps"])]
+                pts = points(rows, k)
                 if not pts:
                     continue
                 x, y = zip(*pts)

@@ -266,9 +266,14 @@ _FIRST_COLUMNS = ("eval/lift_reward", "eval/on_target_ratio", "eval/episode_leng
 
 def sweep_markdown(summary: dict) -> str:
     axes = list(summary["axes"])
-    present = {k for e in summary["runs"] for k in e["final"]} - {summary["sorted_by"], "eval/env_steps"}
-    cols = [summary["sorted_by"]] + ([k for k in _FIRST_COLUMNS if k in present]
-                                     + sorted(present - set(_FIRST_COLUMNS)))[:6]
+    key = summary["sorted_by"]
+    present = {k for e in summary["runs"] for k in e["final"]} - {key, "eval/env_steps"}
+    # the ranking key on each evaluation variant (train.eval_trajectories: eval/<path>/target_reward)
+    variants = sorted(k for k in present if key.startswith("eval/") and k.count("/") == 2
+                      and k.endswith("/" + key[len("eval/"):]))
+    present -= set(variants) | {k for k in present if k.count("/") >= 2 and k.startswith("eval/")}
+    cols = [key] + variants + ([k for k in _FIRST_COLUMNS if k in present]
+                               + sorted(present - set(_FIRST_COLUMNS)))[:6]
     lines = [f"# Sweep: {summary['num_runs']} runs, best first by `{summary['sorted_by']}`", "",
              "| run | " + " | ".join(axes) + " | " + " | ".join(cols) + " |",
              "|---" * (1 + len(axes) + len(cols)) + "|"]

@@ -115,9 +115,25 @@ def check_backend(cfg: Config, backend: Optional[str] = None) -> None:
         )
 
 
-def make_trainer(cfg: Config, env: Env) -> Trainer:
+def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple[str, ...]]] = None) -> Trainer:
+    """The pure functions of training `cfg` on `env`.
+
+    eval_variants: (venv, names), to evaluate on variants of the task besides the one trained on
+    (unseen paths, say): ``venv.reset(rng, family)`` starts an episode of variant ``names[family]``,
+    and variant 0 must be `env` itself. `evaluate` then runs the same eval_episodes episodes (the
+    same reset keys) of every variant in one rollout of `venv`, reports variant 0 as eval/... and
+    variant i as eval/<names[i]>/..., with the same keys. venv must have env's observation and
+    action sizes, phases, metrics and episode length.
+    """
     algo, train = cfg.algo, cfg.train
     num_agents, num_env_phases = env.num_agents, env.num_phases
+    if eval_variants is not None:
+        venv, names = eval_variants
+        same = ("observation_size", "action_size", "num_agents", "num_phases", "episode_length")
+        differ = [a for a in same if getattr(venv, a) != getattr(env, a)]
+        if differ or not names or len(set(names)) != len(names):
+            raise ValueError(f"eval_variants: the variants' env must match the training env in {', '.join(same)} "
+                             f"and name each variant once; differs in {differ or 'none'}, names {tuple(names)}")
     msac = algo.name == "msac"
     num_phases = 1 if msac else num_env_phases
     if msac and len(algo.msac_weights) != num_env_phases:
@@ -315,16 +331,31 @@ def make_trainer(cfg: Config, env: Env) -> Trainer:
         out["updates"] = state.updates
         return state, out
 
-    def evaluate(state: TrainState, key: jax.Array) -> dict:
-        """eval_episodes episodes from fresh resets, deterministic policy, T = episode_length."""
-        k_reset, k_rollout = jax.random.split(key)
-        reset_states = jax.vmap(env.reset)(jax.random.split(k_reset, train.eval_episodes))
-        actor_params = state.learner.actor_params
-        result = rollout(env, lambda obs, _: policy(actor_params, obs), reset_states, env.episode_length, k_rollout)
+    def eval_means(result, copies: slice, prefix: str) -> dict:
         t = env.episode_length
-        out = {f"eval/return_phase{k}": jnp.mean(result.phase_returns[:, k]) / t for k in range(num_env_phases)}
-        out.update({f"eval/{name}": jnp.mean(v) / t for name, v in result.metric_sums.items()})
-        out["eval/episode_length"] = jnp.mean(result.length.astype(jnp.float32))
+        out = {f"{prefix}return_phase{k}": jnp.mean(result.phase_returns[copies, k]) / t for k in range(num_env_phases)}
+        out.update({f"{prefix}{name}": jnp.mean(v[copies]) / t for name, v in result.metric_sums.items()})
+        out[f"{prefix}episode_length"] = jnp.mean(result.length[copies].astype(jnp.float32))
+        return out
+
+    def evaluate(state: TrainState, key: jax.Array) -> dict:
+        """eval_episodes episodes from fresh resets, deterministic policy, T = episode_length;
+        with eval_variants, the same episodes of every variant in one rollout."""
+        k_reset, k_rollout = jax.random.split(key)
+        keys = jax.random.split(k_reset, train.eval_episodes)
+        actor_params = state.learner.actor_params
+        act = lambda obs, _: policy(actor_params, obs)
+        if eval_variants is None:
+            result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
+            return eval_means(result, slice(None), "eval/")
+        venv, names = eval_variants
+        e = train.eval_episodes
+        family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
+        reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
+        result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
+        out = {}
+        for i, name in enumerate(names):  # the first variant is the training env's own: eval/...
+            out.update(eval_means(result, slice(i * e, (i + 1) * e), "eval/" if i == 0 else f"eval/{name}/"))
         return out
 
     return Trainer(

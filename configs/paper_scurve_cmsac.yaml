@@ -18,4 +18,6 @@ train:
   # the paper validates on 100 episodes every 2,000 episodes (1M env steps)
   eval_every: 1000000
   eval_episodes: 100
+  # the paper also evaluates the unseen square and triangle while training (its Fig. 9): add
+  # --set 'train.eval_trajectories=[square,triangle]' (off here, as in the timed runs)
   checkpoint_every: 5000000

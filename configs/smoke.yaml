@@ -1,4 +1,4 @@
-# The same program as default.yaml, tiny: used by the tests (well under 2 minutes on a 2-core CPU).
+# The same program as default.yaml, tiny (and evaluated on the square as well): used by the tests (well under 2 minutes on a 2-core CPU).
 env:
   name: tray_balance
   trajectory: ellipse
@@ -19,5 +19,6 @@ train:
   chunk_iterations: 50
   eval_every: 800
   eval_episodes: 4
+  eval_trajectories: [square]  # the tests' run also evaluates an unseen path while training
   checkpoint_every: 400
   keep_checkpoints: 5

@@ -167,3 +167,16 @@ def test_every_benchmark_script_explains_itself_and_its_defaults():
         assert rc in (0, None) and first in text, (path, text[:300])
         assert "(default: " in " ".join(text.split()), path  # argparse may wrap the line after "(default:"
         assert bare == [], f"{path}: options with no description: {bare}"
+
+
+def test_compare_runs_reports_the_other_paths_a_run_was_evaluated_on(tmp_path):
+    for i in range(2):
+        _metrics(str(tmp_path / f"run-00{i}"), 0.5, 3_000_000)
+    rows = compare_runs.read(str(tmp_path / "run-000"))
+    square = [dict(r, **{"eval/square/target_reward": 0.1 * i}) for i, r in enumerate(rows)]  # last two: 0.6, 0.7
+    members = [compare_runs.summary(square, last=2, after_steps=4e6),
+               compare_runs.summary(compare_runs.read(str(tmp_path / "run-001")), last=2, after_steps=4e6)]
+    assert members[0]["last2_mean/eval/square/target_reward"] == pytest.approx(0.65)
+    assert "last2_mean/eval/square/target_reward" not in members[1]
+    group = compare_runs.group_summary(members)  # over the runs that have it
+    assert group["last2_mean/eval/square/target_reward mean"] == pytest.approx(0.65)

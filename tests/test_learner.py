@@ -112,6 +112,43 @@ def test_evaluate_reports_phase_returns_and_metrics(trainer, hp):
     assert float(out["eval/episode_length"]) == 16.0  # a fresh policy acts near 0: never drops
 
 
+class _ToyLiftTargets(ToyLiftTilt):
+    """ToyLiftTilt over several lift targets, one per family: reset(rng, family) picks one."""
+
+    def __init__(self, targets, **kwargs):
+        super().__init__(**kwargs)
+        self.targets = jnp.asarray(targets, jnp.float32)
+
+    def reset(self, rng, family=0):
+        state = super().reset(rng)
+        return state.replace(info={**state.info, "lift_target": self.targets[family]})
+
+    def step(self, state, action):
+        stepped = super().step(state, action)
+        r_lift = jnp.exp(-4.0 * jnp.square(stepped.metrics["lift"] - state.info["lift_target"]))
+        rewards = stepped.info["phase_rewards"].at[0].set(r_lift)
+        return stepped.replace(reward=jnp.sum(rewards), info={**stepped.info, "phase_rewards": rewards})
+
+
+def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
+    """With eval_variants, every variant's numbers are those its own env's evaluation gives:
+    variant 0 (the env trained on) as eval/..., the others as eval/<name>/..."""
+    variants = _ToyLiftTargets((0.8, 0.3), episode_length=16, terminate_below=-0.5)
+    both = make_trainer(CFG, ENV, eval_variants=(variants, ("base", "low")))
+    low = make_trainer(CFG, ToyLiftTilt(episode_length=16, lift_target=0.3, terminate_below=-0.5))
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    key = jax.random.PRNGKey(7)
+    out = both.evaluate(state, key)
+    own, low_own = trainer.evaluate(state, key), low.evaluate(state, key)
+    assert set(out) == set(own) | {k.replace("eval/", "eval/low/") for k in own}
+    for k in own:
+        np.testing.assert_allclose(out[k], own[k], rtol=1e-5, err_msg=k)
+        np.testing.assert_allclose(out[k.replace("eval/", "eval/low/")], low_own[k], rtol=1e-5, err_msg=k)
+    assert float(out["eval/low/return_phase0"]) != pytest.approx(float(out["eval/return_phase0"]), rel=1e-3)
+    with pytest.raises(ValueError, match="episode_length"):
+        make_trainer(CFG, ENV, eval_variants=(_ToyLiftTargets((0.8,), episode_length=8), ("base",)))
+
+
 def test_rollout_counts_steps_after_termination_as_zero():
     env = ENV
     reset = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 3))

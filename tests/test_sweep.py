@@ -113,6 +113,18 @@ def test_over_seeds_groups_runs_that_differ_only_in_their_seed():
     assert "| cmsac | 0.1 | 0, 1 | 0.8 ± 0.14 |" in table and "| cmsac | 0.2 | 0, 1 | 0.95 (1 seed) |" in table
 
 
+def test_sweep_table_puts_the_ranking_key_on_each_other_path_beside_it():
+    """train.eval_trajectories: the runs' eval/<path>/target_reward follow eval/target_reward; the
+    paths' other numbers stay out of the table (they are in sweep.json)."""
+    final = {"eval/target_reward": 0.5, "eval/square/target_reward": 0.4, "eval/triangle/target_reward": 0.3,
+             "eval/square/lift_reward": 0.2, "eval/lift_reward": 0.9, "J/phase0": 80.0}
+    summary = {"num_runs": 1, "axes": {"seed": [0]}, "sorted_by": "eval/target_reward",
+               "runs": [{"run": "run-000", "settings": {"seed": 0}, "final": final}]}
+    header = sweep_markdown(summary).splitlines()[2]
+    assert header == ("| run | seed | eval/target_reward | eval/square/target_reward | eval/triangle/target_reward | "
+                      "eval/lift_reward | J/phase0 |")
+
+
 def test_over_seeds_takes_list_valued_axes():
     weights = [[0.85, 0.15], [0.5, 0.5]]
     entries = [{"run": f"run-{i:03d}", "settings": {"algo.msac_weights": w, "seed": sd},

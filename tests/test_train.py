@@ -14,7 +14,8 @@ from cmsac_jax.runner import KILL_AT_ENV_VAR, WALL_CLOCK_KEYS, read_metrics
 REQUIRED = ["env_steps", "episodes", "wall_s", "env_steps_per_s", "train/return_phase0", "train/return_phase1",
             "eval/return_phase0", "eval/return_phase1", "eval/target_reward", "eval/lift_reward",
             "eval/on_target_ratio", "J/phase0", "phase_fraction/phase0", "phase_fraction/phase1",
-            "alpha/agent0", "loss/critic", "loss/actor"]
+            "alpha/agent0", "loss/critic", "loss/actor",
+            "eval/square/target_reward", "eval/square/return_phase1"]  # smoke.yaml's train.eval_trajectories
 
 
 def _strip(rows):
@@ -40,7 +41,7 @@ def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
     # suite finds every program in its cache
     assert re.search(r"^(compiled|loaded) the training and evaluation programs (from the compilation cache )?in "
                      r"[0-9.]+ s", proc.stderr, re.M)
-    assert "done:" in proc.stdout
+    assert "done:" in proc.stdout and "eval/square/target_reward=" in proc.stdout
 
 
 def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
@@ -278,3 +279,18 @@ def test_bad_config_stops_before_compiling(args, message, tmp_path):
     assert proc.returncode == 2, proc.stderr
     assert message in proc.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize("paths, message", [
+    ("[square,circle]", "train.eval_trajectories: 'circle' is not a trajectory; choose from"),
+    ("[square,ellipse]", "train.eval_trajectories: 'ellipse' is the training path, evaluated as eval/... already"),
+    ("[square,square]", "train.eval_trajectories: ['square', 'square'] names a path twice"),
+])
+def test_eval_trajectories_are_checked_with_the_config(paths, message):
+    import train
+    from cmsac_jax.config import ConfigError
+
+    args = train.parse_args(["--config", "configs/smoke.yaml", "--set", f"train.eval_trajectories={paths}"])
+    with pytest.raises(ConfigError) as e:
+        train.load_config(args)
+    assert message in str(e.value)
