@@ -75,14 +75,14 @@ def load_config(args):
     return cfg, path
 
 
-def trainer_factory(cfg, env):
+def trainer_factory(cfg):
     """make_trainer, evaluating on train.eval_trajectories too (eval/<path>/...) when it names any."""
     import envs
     from cmsac_jax.training import make_trainer
 
     if not cfg.train.eval_trajectories:
         return make_trainer
-    names = (cfg.env.trajectory, *cfg.train.eval_trajectories)
+    names = tuple(cfg.train.eval_trajectories)
     variants = (envs.from_config(cfg.env, names), names)
     return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
 
@@ -124,7 +124,7 @@ def main(argv=None) -> int:
         env = envs.from_config(cfg.env)
         from cmsac_jax.training import Hyperparams
 
-        make_trainer, aliases = trainer_factory(cfg, env), report_aliases(cfg)
+        make_trainer, aliases = trainer_factory(cfg), report_aliases(cfg)
 
         if cfg.sweep.axes:
             points = sweep_lib.grid(cfg)

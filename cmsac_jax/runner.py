@@ -56,10 +56,10 @@ def _to_python(x: Any) -> Any:
     return [_to_python(v) for v in x]
 
 
-# What a resumed run may change: how long it trains, where it runs, and when Python evaluates
-# and checkpoints, and on which paths besides the training one. Everything else (the learner, its hyperparameters, the env, the sweep's
-# axes) comes back from the checkpoint, so a resume that changed it would train on with the
-# old values while its config.yaml said otherwise.
+# What a resumed run may change: how long it trains, where it runs, when Python evaluates (and
+# on which paths besides the training one) and when it checkpoints. Everything else (the learner,
+# its hyperparameters, the env, the sweep's axes) comes back from the checkpoint, so a resume that
+# changed it would train on with the old values while its config.yaml said otherwise.
 RESUME_MAY_CHANGE = (
     "train.total_env_steps", "train.devices", "train.run_devices", "train.eval_every",
     "train.eval_episodes", "train.eval_trajectories", "train.checkpoint_every", "train.keep_checkpoints",
@@ -557,11 +557,11 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     # evaluation variants besides the training env (train.eval_trajectories: eval/<path>/...): the
     # last phase's return on each, the training env's own first (dashed)
     variant = re.compile(r"eval/([^/]+)/return_phase([0-9]+)$")
-    last = max((int(m.group(2)) for rows in runs.values() for r in rows for m in [variant.match(k) for k in r] if m),
-               default=None)
+    matches = [m for rows in runs.values() for r in rows for m in map(variant.match, r) if m]
+    last = max((int(m.group(2)) for m in matches), default=None)
     if last is not None:
         named = f" ({phase_names[last]})" if last < len(phase_names) else ""
-        panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on other variants"))
+        panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on the other eval envs"))
 
     def points(rows, k):
         return [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None

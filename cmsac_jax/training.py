@@ -119,11 +119,11 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
     """The pure functions of training `cfg` on `env`.
 
     eval_variants: (venv, names), to evaluate on variants of the task besides the one trained on
-    (unseen paths, say): ``venv.reset(rng, family)`` starts an episode of variant ``names[family]``,
-    and variant 0 must be `env` itself. `evaluate` then runs the same eval_episodes episodes (the
-    same reset keys) of every variant in one rollout of `venv`, reports variant 0 as eval/... and
-    variant i as eval/<names[i]>/..., with the same keys. venv must have env's observation and
-    action sizes, phases, metrics and episode length.
+    (unseen paths, say): ``venv.reset(rng, family)`` starts an episode of variant ``names[family]``.
+    `evaluate` then runs, besides its own rollout on `env`, the same eval_episodes episodes (the
+    same reset keys) of every variant in one rollout of `venv`, and reports variant i under the
+    names of env's evaluation as eval/<names[i]>/...; env's own numbers are unchanged. venv must
+    have env's agents, observation and action sizes, phases and episode length.
     """
     algo, train = cfg.algo, cfg.train
     num_agents, num_env_phases = env.num_agents, env.num_phases
@@ -345,17 +345,16 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         keys = jax.random.split(k_reset, train.eval_episodes)
         actor_params = state.learner.actor_params
         act = lambda obs, _: policy(actor_params, obs)
-        if eval_variants is None:
-            result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
-            return eval_means(result, slice(None), "eval/")
-        venv, names = eval_variants
-        e = train.eval_episodes
-        family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
-        reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
-        result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
-        out = {}
-        for i, name in enumerate(names):  # the first variant is the training env's own: eval/...
-            out.update(eval_means(result, slice(i * e, (i + 1) * e), "eval/" if i == 0 else f"eval/{name}/"))
+        result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
+        out = eval_means(result, slice(None), "eval/")
+        if eval_variants is not None:
+            venv, names = eval_variants
+            e = train.eval_episodes
+            family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
+            reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
+            result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
+            for i, name in enumerate(names):
+                out.update(eval_means(result, slice(i * e, (i + 1) * e), f"eval/{name}/"))
         return out
 
     return Trainer(
