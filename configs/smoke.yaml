@@ -1,4 +1,5 @@
-# The same program as default.yaml, tiny (and evaluated on the square as well): used by the tests (well under 2 minutes on a 2-core CPU).
+# The same program as default.yaml, tiny, and evaluated on the square too: used by the tests (well
+# under 2 minutes on a 2-core CPU).
 env:
   name: tray_balance
   trajectory: ellipse
