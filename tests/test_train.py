@@ -235,13 +235,19 @@ def test_a_ctrl_c_inside_a_save_is_held_until_the_save_has_started():
 
     from cmsac_jax.runner import held_interrupt
 
-    done = []
-    with pytest.raises(KeyboardInterrupt):
-        with held_interrupt():
-            os.kill(os.getpid(), signal.SIGINT)
-            done.append("the block ran on")
-    assert done == ["the block ran on"]
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    # Python's own handler, as in a terminal: a pytest started in the background (`pytest &` in a
+    # script) inherits SIGINT ignored, and Python then leaves it so
+    outer = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        done = []
+        with pytest.raises(KeyboardInterrupt):
+            with held_interrupt():
+                os.kill(os.getpid(), signal.SIGINT)
+                done.append("the block ran on")
+        assert done == ["the block ran on"]
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    finally:
+        signal.signal(signal.SIGINT, outer)
 
 
 def test_orbax_tracebacks_of_a_ctrl_c_are_not_logged():
