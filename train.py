@@ -87,12 +87,6 @@ def trainer_factory(cfg):
     return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
 
 
-def report_aliases(cfg) -> dict:
-    """TRAY_ALIASES, and the same names under eval/<path>/ for each of train.eval_trajectories."""
-    return TRAY_ALIASES | {f"eval/{t}/{k[len('eval/'):]}": f"eval/{t}/{v[len('eval/'):]}"
-                           for t in cfg.train.eval_trajectories for k, v in TRAY_ALIASES.items()}
-
-
 def main(argv=None) -> int:
     args = parse_args(argv)
     from cmsac_jax import gpu_graphs
@@ -124,7 +118,7 @@ def main(argv=None) -> int:
         env = envs.from_config(cfg.env)
         from cmsac_jax.training import Hyperparams
 
-        make_trainer, aliases = trainer_factory(cfg), report_aliases(cfg)
+        make_trainer = trainer_factory(cfg)
 
         if cfg.sweep.axes:
             points = sweep_lib.grid(cfg)
@@ -138,10 +132,10 @@ def main(argv=None) -> int:
             print(note, file=sys.stderr)
         if cfg.sweep.axes:
             result = sweep_lib.train_sweep(cfg, env, out, make_trainer, Hyperparams.from_config,
-                                           resume=args.resume, aliases=aliases, progress=not args.no_progress)
+                                           resume=args.resume, aliases=TRAY_ALIASES, progress=not args.no_progress)
         else:
             result = train_run(cfg, env, out, make_trainer, Hyperparams.from_config, resume=args.resume,
-                               aliases=aliases, progress=not args.no_progress)
+                               aliases=TRAY_ALIASES, progress=not args.no_progress)
     except (config_lib.ConfigError, RunError, CheckpointError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -284,7 +284,8 @@ def train_runs(
 
     Every run config shares `base_cfg`'s shapes; they differ only in traced hyperparameters and
     seeds. aliases: extra report names {new: existing_eval_key}, e.g.
-    {"eval/target_reward": "eval/r_target"}; the learner itself knows nothing of them.
+    {"eval/target_reward": "eval/r_target"}, which also hold under every evaluation variant's
+    prefix (eval/square/target_reward); the learner itself knows nothing of them.
     before_compile(abstract_state) runs after shapes are known and before any compilation.
     """
     aliases = dict(aliases or {})
@@ -379,10 +380,13 @@ def train_runs(
 
     def run_eval(state, env_steps: int) -> list[dict]:
         ev = jax.device_get(evaluate(state, eval_keys(env_steps)))
+        # the training env's eval/... and each evaluation variant's eval/<variant>/...
+        prefixes = {"eval/"} | {k[:k.rindex("/") + 1] for k in ev if k.startswith("eval/") and k.count("/") == 2}
+        renames = {p + new[len("eval/"):]: p + old[len("eval/"):] for new, old in aliases.items() for p in prefixes}
         out_rows = []
         for i in range(len(runs)):
             d = {k: _to_python(v[i] if batched else v) for k, v in ev.items()}
-            for new, old in aliases.items():
+            for new, old in renames.items():
                 if old in d:
                     d[new] = d[old]
             # every line carries the latest evaluation; this says when it was measured
@@ -571,12 +575,13 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
             if prefix == "eval/variants":
-                keys = sorted({k for r in rows for k in r if variant.match(k) and k.endswith(f"phase{last}")})
-                for k in [f"eval/return_phase{last}"] * bool(keys) + keys:
-                    what = k.split("/")[1] if k.count("/") == 2 else "trained on"
-                    if points(rows, k):
-                        ax.plot(*zip(*points(rows, k)), ls="--" if k.count("/") == 1 else "-",
-                                label=f"{name}: {what}" if len(runs) > 1 else what)
+                found = sorted({m.group(1) for r in rows for m in map(variant.match, r)
+                                if m and m.group(2) == str(last)})
+                lines = [("trained on", f"eval/return_phase{last}", "--")] * bool(found)
+                for what, k, ls in lines + [(v, f"eval/{v}/return_phase{last}", "-") for v in found]:
+                    pts = points(rows, k)
+                    if pts:
+                        ax.plot(*zip(*pts), ls=ls, label=f"{name}: {what}" if len(runs) > 1 else what)
                 continue
             if not prefix.startswith("eval/") and not any(k.startswith("threshold/") for r in rows for k in r):
                 continue  # MSAC: no constraint phases to estimate or select

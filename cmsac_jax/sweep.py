@@ -271,7 +271,7 @@ def sweep_markdown(summary: dict) -> str:
     # the ranking key on each evaluation variant (train.eval_trajectories: eval/<path>/target_reward)
     variants = sorted(k for k in present if key.startswith("eval/") and k.count("/") == 2
                       and k.endswith("/" + key[len("eval/"):]))
-    present -= set(variants) | {k for k in present if k.count("/") >= 2 and k.startswith("eval/")}
+    present = {k for k in present if not (k.startswith("eval/") and k.count("/") >= 2)}  # variants' other numbers
     cols = [key] + variants + ([k for k in _FIRST_COLUMNS if k in present]
                                + sorted(present - set(_FIRST_COLUMNS)))[:6]
     lines = [f"# Sweep: {summary['num_runs']} runs, best first by `{summary['sorted_by']}`", "",
