@@ -186,32 +186,44 @@ def tray_env():
 
 @pytest.fixture(scope="module")
 def scripted(tray_env):
-    """A random policy and holding the tray level, 8 episodes at 0 and 40 N, in one program whose
-    params pick the policy (a scripted policy needs none: one compile serves both)."""
+    """A random policy, holding the tray level, and a policy gone to NaN (a diverged actor), 8 episodes
+    at 0 and 40 N, in one program whose params pick the policy (a scripted policy needs none: one
+    compile serves all three)."""
     hold = hold_level(tray_env)
 
-    def policy(holds, obs, key):
+    def policy(which, obs, key):
         random = jax.random.uniform(key, obs.shape[:-1] + (12,), minval=-1, maxval=1)
-        return jnp.where(holds, hold(obs), random)
+        return jnp.select([which == 0, which == 1], [random, hold(obs)], jnp.full_like(random, jnp.nan))
 
     # the undisturbed cell twice: every cell runs the same episodes
     run = evaluate.evaluation_program(tray_env, policy, 8, [("ellipse", 0.0), ("ellipse", 40.0), ("ellipse", 0.0)])
-    return run(jnp.asarray(False)), run(jnp.asarray(True))
+    return tuple(run(jnp.asarray(which)) for which in range(3))
 
 
 def test_random_policy_scores_below_holding_the_tray_level(scripted):
-    random, level = (cells[0] for cells in scripted)  # no disturbance
+    random, level, _ = (cells[0] for cells in scripted)  # no disturbance
     assert evaluate.summarize(level)["lift_reward_mean"] > 0.9
     assert evaluate.summarize(random)["lift_reward_mean"] < 0.3
     assert np.all(level["length"] == T), "holding the tray level survives the whole episode"
 
 
 def test_disturbance_lowers_the_scripted_controllers_lift_reward(scripted):
-    _, (calm, kicked, calm_again) = scripted
+    _, (calm, kicked, calm_again), _ = scripted
     assert calm["lift_reward"].shape == kicked["lift_reward"].shape == (8,)
     assert kicked["lift_reward"].mean() < calm["lift_reward"].mean()
     for key in calm:
         np.testing.assert_array_equal(calm_again[key], calm[key], err_msg=f"{key}: a cell's episodes differ")
+
+
+def test_a_policy_gone_to_nan_ends_each_episode_as_nonfinite_and_scores_zero(scripted):
+    """A diverged actor's NaN actions end its episodes at the first step (the nonfinite termination)
+    with no reward, so eval.json's figures stay finite numbers, not NaN."""
+    for cell in scripted[2]:
+        s = evaluate.summarize(cell)
+        assert s["terminations"]["nonfinite"] == s["episodes"] == 8
+        assert s["episode_lengths"] == [1] * 8
+        assert s["target_reward_mean"] == s["lift_reward_mean"] == s["on_target_ratio_mean"] == 0.0
+        json.dumps(s, allow_nan=False)  # strict JSON: raises on a NaN or inf anywhere in the summary
 
 
 @pytest.mark.parametrize(
