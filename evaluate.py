@@ -280,7 +280,10 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
 
     def run(params, seed: int = EVAL_SEED) -> list[dict]:
         out, states = compiled(params, jax.random.PRNGKey(seed))
-        out = {k: np.asarray(v) for k, v in jax.device_get(out).items()}
+        # to the host once: slicing each leaf of the states on the device would be one small
+        # compiled program per leaf shape (seconds on a CPU)
+        out, states = jax.device_get((out, states))
+        out = {k: np.asarray(v) for k, v in out.items()}
         per_cell = [{k: v[c] for k, v in out.items()} for c in range(n)]
         for i, c in enumerate(video_cells):
             per_cell[c]["_states"] = jax.tree.map(lambda x: x[:, i], states)
@@ -472,7 +475,7 @@ def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps:
     from envs.rendering import render_arrays
 
     ps = jax.tree.map(lambda x: x[:length], states.pipeline_state)  # one copy's states, leaves (T, ...)
-    targets = jax.vmap(env.target_world)(ps)
+    targets = jax.jit(jax.vmap(env.target_world))(ps)  # one program, not each op run eagerly
     frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
                            height=size[1], width=size[0])
     # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
