@@ -243,8 +243,9 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
     the same env and networks share one traced and compiled program. Magnitudes are in newtons
     (std of the Gaussian kick per force component; the env's `disturbance_scale` is in action
     units). Each cell's dict holds per-episode numpy arrays: normalized target/lift reward,
-    on-target ratio, length, termination flags; the cells in `video_cells` also hold their
-    first episode's states, step by step, under "_states".
+    on-target ratio, length, termination flags; the cells in `video_cells` also hold, under
+    "_video", what a video of their first episode needs step by step: the physics and arm joint
+    angles and the target's world position (`write_video`).
     """
     import jax
     import jax.numpy as jnp
@@ -274,19 +275,19 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
             "truncated": res.metric_sums["truncated"],
             **{t: res.metric_sums[t] for t in TERMINATIONS},
         }
-        return {k: v.reshape(n, episodes) for k, v in out.items()}, res.states
+        video = None
+        if copies:
+            ps = res.states.pipeline_state  # leaves (T, len(copies), ...)
+            video = {"qpos": ps.data.qpos, "arm_qpos": ps.arm_qpos, "target": jax.vmap(jax.vmap(env.target_world))(ps)}
+        return {k: v.reshape(n, episodes) for k, v in out.items()}, video
 
     compiled = jax.jit(program)
 
     def run(params, seed: int = EVAL_SEED) -> list[dict]:
-        out, states = compiled(params, jax.random.PRNGKey(seed))
-        # to the host once: slicing each leaf of the states on the device would be one small
-        # compiled program per leaf shape (seconds on a CPU)
-        out, states = jax.device_get((out, states))
-        out = {k: np.asarray(v) for k, v in out.items()}
-        per_cell = [{k: v[c] for k, v in out.items()} for c in range(n)]
+        out, video = jax.device_get(compiled(params, jax.random.PRNGKey(seed)))  # to the host once
+        per_cell = [{k: np.asarray(v[c]) for k, v in out.items()} for c in range(n)]
         for i, c in enumerate(video_cells):
-            per_cell[c]["_states"] = jax.tree.map(lambda x: x[:, i], states)
+            per_cell[c]["_video"] = {k: v[:, i] for k, v in video.items()}
         return per_cell
 
     return run
@@ -464,19 +465,16 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
     return path
 
 
-def write_video(env, states, path: str, size: tuple[int, int] = (640, 480), fps: int = 50,
+def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480), fps: int = 50,
                 length: int | None = None) -> str:
-    """Renders one copy's episode (states' leaves (T, ...)) at size (width, height), its first
-    `length` steps only (the episode's own length: after it ends the copy stands frozen); raises
-    RuntimeError with an install hint where GL is missing."""
+    """Renders one copy's episode (a cell's "_video" arrays, (T, ...) each) at size (width,
+    height), its first `length` steps only (the episode's own length: after it ends the copy
+    stands frozen); raises RuntimeError with an install hint where GL is missing."""
     import imageio.v2 as imageio
-    import jax
 
     from envs.rendering import render_arrays
 
-    ps = jax.tree.map(lambda x: x[:length], states.pipeline_state)  # one copy's states, leaves (T, ...)
-    targets = jax.jit(jax.vmap(env.target_world))(ps)  # one program, not each op run eagerly
-    frames = render_arrays(env, np.asarray(ps.data.qpos), np.asarray(ps.arm_qpos), np.asarray(targets),
+    frames = render_arrays(env, video["qpos"][:length], video["arm_qpos"][:length], video["target"][:length],
                            height=size[1], width=size[0])
     # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
     # this multithreaded JAX process the unsafe way (JAX warns of deadlocks); without it,
@@ -608,7 +606,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
         for i, t in enumerate(trajectories if video and video_note is None else ()):
             try:
                 path = os.path.join(out, f"{stem}-{t}.mp4")
-                write_video(env, per[i]["_states"], path, video, length=int(per[i]["length"][0]))
+                write_video(env, per[i]["_video"], path, video, length=int(per[i]["length"][0]))
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
                 video_note = f"video skipped: {e}"
