@@ -207,6 +207,10 @@ class TrayBalance(Env):
             jnp.zeros((), jnp.float32),
         )
         self._agent_obs_size = int(self._agent_obs(self._fallback).shape[-1])
+        # One trace of a step per state structure serves every program of this env: the training
+        # chunk's vmap and the evaluation's reuse it (vmap batches the traced step; it does not
+        # run this Python again), which saves seconds of tracing per program. XLA inlines the call.
+        self._jit_step = jax.jit(self._step)
 
     # -- sizes ------------------------------------------------------------------
 
@@ -413,6 +417,9 @@ class TrayBalance(Env):
         return State(ps, self._agent_obs(ps).reshape(-1), zero, zero, {k: zero for k in METRIC_KEYS}, info)
 
     def step(self, state: State, action: jax.Array) -> State:
+        return self._jit_step(state, action)
+
+    def _step(self, state: State, action: jax.Array) -> State:
         cfg = self.config
         ps: TrayState = state.pipeline_state
         info = dict(state.info)
