@@ -68,35 +68,40 @@ def test_existing_run_folder_is_refused(smoke_run):
     assert (out / "metrics.jsonl").read_text() == before
 
 
-def test_resume_is_exact(smoke_run, tmp_path):
-    """Killed (SIGKILL) after a non-checkpoint chunk, then resumed: same lines as an unbroken run."""
-    reference = _strip(read_metrics(str(smoke_run[0] / "metrics.jsonl")))
-    out = tmp_path / "killed"
-    # checkpoints at 800 and 1600 only; killed after 1200's line is written, so resume must drop it
-    args = ["train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress",
-            "--set", "train.checkpoint_every=800"]
+@pytest.fixture(scope="module")
+def killed_and_resumed(smoke_run, tmp_path_factory):
+    """A smoke run killed (SIGKILL) once the line and checkpoint of env step 1200 are written; its
+    1200 checkpoint is then damaged, as a kill inside a save leaves it, and the run resumed: it
+    must skip that checkpoint, restore 800's and drop the 1200 line written after it."""
+    out = tmp_path_factory.mktemp("killed") / "run"
+    args = ["train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress"]
     proc = run_cli(*args, env={KILL_AT_ENV_VAR: "1200"})
     assert proc.returncode == -9
     assert read_metrics(str(out / "metrics.jsonl"))[-1]["env_steps"] == 1200
-    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
-    assert "resuming" in proc.stderr and "800" in proc.stderr
-    assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
-
-
-def test_resume_skips_a_damaged_checkpoint(smoke_run, tmp_path):
-    out = tmp_path / "damaged"
-    shutil.copytree(smoke_run[0], out)
-    latest = out / "checkpoints" / "1600" / "state"
-    for root, _, files in os.walk(latest):
+    steps = sorted(int(d) for d in os.listdir(out / "checkpoints") if d.isdigit())
+    assert steps[-2:] == [800, 1200], steps
+    for root, _, files in os.walk(out / "checkpoints" / "1200" / "state"):
         for f in files:
             p = os.path.join(root, f)
             if os.path.getsize(p) > 0 and not f.startswith("_"):
                 with open(p, "r+b") as fh:
                     fh.truncate(os.path.getsize(p) // 2)
-    proc = run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
-    assert "damaged" in proc.stderr and "resuming" in proc.stderr
+    return out, run_cli("train.py", "--out", str(out), "--resume", "--no-progress", check=True)
+
+
+def test_resume_is_exact(smoke_run, killed_and_resumed):
+    """Killed, then resumed from an earlier checkpoint than its last line: the same lines as the
+    unbroken run."""
+    out, _ = killed_and_resumed
     reference = _strip(read_metrics(str(smoke_run[0] / "metrics.jsonl")))
     assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
+
+
+def test_resume_skips_a_damaged_checkpoint(killed_and_resumed):
+    _, proc = killed_and_resumed
+    assert re.search(r"checkpoint step 1200 in .* is damaged", proc.stderr), proc.stderr
+    assert "moved damaged step(s) [1200]" in proc.stderr
+    assert re.search(r"^resuming .* from env step 800$", proc.stderr, re.M), proc.stderr
 
 
 def test_resume_of_a_finished_run_compiles_and_rewrites_nothing(smoke_run, tmp_path):
