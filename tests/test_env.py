@@ -202,7 +202,7 @@ def test_nonfinite_physics_is_terminated_and_never_returned(env, start, step):
     qvel[6] = np.nan
     for s in (
         step(with_qpos(good, qvel=qvel), hover_action(env)),
-        step(good, jnp.full(12, jnp.nan)),
+        step(good, jnp.full(12, jnp.nan, jnp.float32)),  # float32 like the actions: no recompile
         step(with_qpos(good, qvel=qvel).replace(obs=good.obs * np.nan), hover_action(env)),
     ):
         assert float(s.done) == 1 and float(s.info["discard"]) == 1
