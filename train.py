@@ -76,15 +76,14 @@ def load_config(args):
 
 
 def trainer_factory(cfg):
-    """make_trainer, evaluating on train.eval_trajectories too (eval/<path>/...) when it names any:
-    one env over the training path and those, so that every path's evaluation is one rollout."""
+    """make_trainer, evaluating on train.eval_trajectories too (eval/<path>/...) when it names any."""
     import envs
     from cmsac_jax.training import make_trainer
 
     if not cfg.train.eval_trajectories:
         return make_trainer
     names = tuple(cfg.train.eval_trajectories)
-    variants = (envs.from_config(cfg.env, (cfg.env.trajectory, *names)), names)
+    variants = (envs.from_config(cfg.env, names), names)
     return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
 
 

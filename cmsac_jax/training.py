@@ -119,13 +119,11 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
     """The pure functions of training `cfg` on `env`.
 
     eval_variants: (venv, names), to evaluate on variants of the task besides the one trained on
-    (unseen paths, say): ``venv.reset(rng, 0)`` starts an episode of the training task itself and
-    ``venv.reset(rng, i + 1)`` one of variant ``names[i]``. `evaluate` then runs the same
-    eval_episodes episodes (the same reset keys) of the task and of every variant in one rollout of
-    `venv`, so its program holds one env step, not one per env, and reports the task's numbers as
-    eval/... and variant i's as eval/<names[i]>/.... The task's numbers are those of an evaluation
-    on `env` alone, to float rounding (vectorized code may round differently at another number of
-    copies). venv must have env's agents, observation and action sizes, phases and episode length.
+    (unseen paths, say): ``venv.reset(rng, family)`` starts an episode of variant ``names[family]``.
+    `evaluate` then runs, besides its own rollout on `env`, the same eval_episodes episodes (the
+    same reset keys) of every variant in one rollout of `venv`, and reports variant i under the
+    names of env's evaluation as eval/<names[i]>/...; env's own numbers are unchanged. venv must
+    have env's agents, observation and action sizes, phases and episode length.
     """
     algo, train = cfg.algo, cfg.train
     num_agents, num_env_phases = env.num_agents, env.num_phases
@@ -347,17 +345,16 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         keys = jax.random.split(k_reset, train.eval_episodes)
         actor_params = state.learner.actor_params
         act = lambda obs, _: policy(actor_params, obs)
-        if eval_variants is None:
-            result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
-            return eval_means(result, slice(None), "eval/")
-        venv, names = eval_variants
-        e, families = train.eval_episodes, 1 + len(names)  # family 0: the training task
-        family = jnp.repeat(jnp.arange(families, dtype=jnp.int32), e)
-        reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * families), family)
-        result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
-        out = eval_means(result, slice(0, e), "eval/")
-        for i, name in enumerate(names):
-            out.update(eval_means(result, slice((i + 1) * e, (i + 2) * e), f"eval/{name}/"))
+        result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
+        out = eval_means(result, slice(None), "eval/")
+        if eval_variants is not None:
+            venv, names = eval_variants
+            e = train.eval_episodes
+            family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
+            reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
+            result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
+            for i, name in enumerate(names):
+                out.update(eval_means(result, slice(i * e, (i + 1) * e), f"eval/{name}/"))
         return out
 
     return Trainer(

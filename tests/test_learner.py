@@ -131,10 +131,9 @@ class _ToyLiftTargets(ToyLiftTilt):
 
 
 def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
-    """With eval_variants, one rollout of the variants' env (family 0: the training task) gives the
-    training task's numbers (eval/...) and every variant's (eval/<name>/...) as their own envs'
-    evaluations do."""
-    variants = _ToyLiftTargets((0.8, 0.3, 0.8), episode_length=16, terminate_below=-0.5)
+    """With eval_variants, every variant's numbers (eval/<name>/...) are those its own env's
+    evaluation gives, and the training env's (eval/...) are unchanged, bit for bit."""
+    variants = _ToyLiftTargets((0.3, 0.8), episode_length=16, terminate_below=-0.5)
     both = make_trainer(CFG, ENV, eval_variants=(variants, ("low", "same")))
     low = make_trainer(CFG, ToyLiftTilt(episode_length=16, lift_target=0.3, terminate_below=-0.5))
     state = trainer.init(jax.random.PRNGKey(0), hp)
@@ -143,7 +142,7 @@ def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
     own, low_own = trainer.evaluate(state, key), low.evaluate(state, key)
     assert set(out) == set(own) | {k.replace("eval/", f"eval/{v}/") for k in own for v in ("low", "same")}
     for k in own:
-        np.testing.assert_allclose(out[k], own[k], rtol=1e-5, err_msg=k)
+        np.testing.assert_array_equal(out[k], own[k], err_msg=k)
         np.testing.assert_allclose(out[k.replace("eval/", "eval/low/")], low_own[k], rtol=1e-5, err_msg=k)
         np.testing.assert_allclose(out[k.replace("eval/", "eval/same/")], own[k], rtol=1e-5, err_msg=k)
     assert float(out["eval/low/return_phase0"]) != pytest.approx(float(out["eval/return_phase0"]), rel=1e-3)
