@@ -1,14 +1,17 @@
 # session 21: the default config (seed 0) with and without train.eval_trajectories=[square,triangle], one after
 # the other on this CPU, each compiling afresh (CMSAC_COMPILE_CACHE=off); then compare_runs over the two.
-# Output in this folder: unseen.txt, both runs' metrics and summaries, and the learning curves.
-d=docs/bench/cpu-2026-12-18-s21; R=/tmp/unseen; rm -rf $R; mkdir -p $R
+# Output in this folder: unseen.txt, both runs' metrics and summaries, and the learning curves
+# (docs/img/default-cpu-unseen-paths.png). A later session's folder as the argument puts the metrics
+# and summaries there, and the curves beside them, not in docs/img.
+d=${1:-docs/bench/cpu-2026-12-18-s21}; R=/tmp/unseen-$(basename $d); rm -rf $R; mkdir -p $R
 for v in plain unseen; do
   [[ $v == unseen ]] && set -- --set 'train.eval_trajectories=[square,triangle]' || set --
   /usr/bin/time -f "$v: wall %e s" env CMSAC_COMPILE_CACHE=off python train.py --out $R/$v --no-progress "$@" 2>&1 \
     | grep -E "compiled|done:|wall"
   cp $R/$v/metrics.jsonl $d/${v}_metrics.jsonl; cp $R/$v/summary.json $d/${v}_summary.json
 done
-cp $R/unseen/learning_curve.png docs/img/default-cpu-unseen-paths.png
+[[ $d == docs/bench/cpu-2026-12-18-s21 ]] && curves=docs/img/default-cpu-unseen-paths.png || curves=$d/unseen_learning_curve.png
+cp $R/unseen/learning_curve.png $curves
 python benchmarks/compare_runs.py plain=$R/plain unseen=$R/unseen
 # every number the plain run logged, the unseen run logged too, equal (wall-clock keys aside)
 python - $d <<'PY'

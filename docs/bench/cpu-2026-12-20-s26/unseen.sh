@@ -1,22 +1,4 @@
-# session 26 (session 21's unseen.sh, with the one-rollout evaluation): the default config (seed 0) with and without train.eval_trajectories=[square,triangle], one after
-# the other on this CPU, each compiling afresh (CMSAC_COMPILE_CACHE=off); then compare_runs over the two.
-# Output in this folder: unseen.txt, both runs' metrics and summaries, and the learning curves.
-d=docs/bench/cpu-2026-12-20-s26; R=/tmp/unseen26; rm -rf $R; mkdir -p $R
-for v in plain unseen; do
-  [[ $v == unseen ]] && set -- --set 'train.eval_trajectories=[square,triangle]' || set --
-  /usr/bin/time -f "$v: wall %e s" env CMSAC_COMPILE_CACHE=off python train.py --out $R/$v --no-progress "$@" 2>&1 \
-    | grep -E "compiled|done:|wall"
-  cp $R/$v/metrics.jsonl $d/${v}_metrics.jsonl; cp $R/$v/summary.json $d/${v}_summary.json
-done
-cp $R/unseen/learning_curve.png docs/img/default-cpu-unseen-paths.png
-python benchmarks/compare_runs.py plain=$R/plain unseen=$R/unseen
-# every number the plain run logged, the unseen run logged too, equal (wall-clock keys aside)
-python - $d <<'PY'
-import json, sys
-d = sys.argv[1]
-rows = [[json.loads(l) for l in open(f"{d}/{v}_metrics.jsonl")] for v in ("plain", "unseen")]
-clock = {"wall_s", "env_steps_per_s", "chunk_s"}
-diff = sorted({k for a, b in zip(*rows) for k in a if k not in clock and a[k] != b.get(k)})
-print("keys of the plain run that differ in the unseen run:", diff or "none",
-      "| wall_s", rows[0][-1]["wall_s"], rows[1][-1]["wall_s"])
-PY
+# session 26: session 21's unseen.sh, its output (unseen.txt, both runs' metrics and summaries) in this
+# folder. unseen.txt is of 29d9384, the one-rollout evaluation, reverted later: to run that code again,
+# check out 29d9384 first (on later code the script measures the two-rollout evaluation).
+bash docs/bench/cpu-2026-12-18-s21/unseen.sh docs/bench/cpu-2026-12-20-s26
