@@ -124,8 +124,8 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
     runs, named SWEEP/run-NNN; a name that comes twice gets its position in front (0:NAME).
     Also, per sweep, its axes and each run's name and grid settings."""
-    from cmsac_jax.runner import sweep_of
-    from cmsac_jax.sweep import grid
+    from cmsac_jax.run_dir import sweep_of
+    from cmsac_jax.sweep_grid import grid
 
     runs, sweeps = [], []
     for path in paths:

@@ -43,7 +43,7 @@ def load_config(args):
     if args.resume:
         if args.out is None:
             raise config_lib.ConfigError("--resume needs --out: the run folder to continue")
-        from cmsac_jax.runner import check_not_sweep_part, prepare_run_dir
+        from cmsac_jax.run_dir import check_not_sweep_part, prepare_run_dir
 
         prepare_run_dir(args.out, True)  # names a missing folder or a file before anything is read from it
         check_not_sweep_part(args.out)
@@ -93,24 +93,25 @@ def main(argv=None) -> int:
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
     from cmsac_jax import config as config_lib
-    from cmsac_jax.checkpoint import CheckpointError
-    from cmsac_jax.runner import RunError
+    from cmsac_jax.run_dir import CheckpointError, RunError
 
     out = None
     try:
         cfg, path = load_config(args)
         out = args.out or os.path.join("runs", f"{os.path.splitext(os.path.basename(path))[0]}-{time.strftime('%Y%m%d-%H%M%S')}")
-        from cmsac_jax import sweep as sweep_lib
+        from cmsac_jax.sweep_grid import check_sweep, grid
 
         if cfg.sweep.axes:
-            sweep_lib.check_sweep(cfg)
-        # Refuse an existing folder before compiling anything.
-        from cmsac_jax.runner import check_resume_config, length_note, prepare_run_dir, train_run
+            check_sweep(cfg)
+        # Refuse an existing folder before importing (let alone compiling) anything heavy.
+        from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
 
         prepare_run_dir(out, args.resume)
         if args.resume and not cfg.sweep.axes:  # a changed learner or env would not take effect (sweeps: train_sweep)
             check_resume_config(out, cfg)
         from cmsac_jax import compile_cache
+        from cmsac_jax import sweep as sweep_lib
+        from cmsac_jax.runner import train_run
 
         compile_cache.enable()
         import envs
@@ -121,7 +122,7 @@ def main(argv=None) -> int:
         make_trainer = trainer_factory(cfg)
 
         if cfg.sweep.axes:
-            points = sweep_lib.grid(cfg)
+            points = grid(cfg)
             algos = sorted({c.algo.name for _, c in points})
             what = f"a sweep of {len(points)} runs of {' and '.join(algos)}"
         else:

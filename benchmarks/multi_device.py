@@ -80,7 +80,7 @@ def main():
     import jax
 
     from common import load_config, make_env, report
-    from cmsac_jax.runner import num_chunks
+    from cmsac_jax.run_dir import num_chunks
 
     device_counts = [int(x) for x in args.devices.split(",")]
     available = jax.device_count()

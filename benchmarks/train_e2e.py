@@ -24,7 +24,7 @@ def main():
     ap.add_argument("--evals", type=int, default=0, help="timed evaluations after a compiling one")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
-    from cmsac_jax.runner import num_chunks, steps_per_chunk
+    from cmsac_jax.run_dir import num_chunks, steps_per_chunk
 
     cfg, env, trainer, hp = trainer_for(args.config, args.set)
     t = time.perf_counter()

@@ -31,9 +31,7 @@ import jax
 import numpy as np
 import orbax.checkpoint as ocp
 
-
-class CheckpointError(RuntimeError):
-    pass
+from cmsac_jax.run_dir import CheckpointError
 
 
 class _OrbaxNoise(logging.Filter):

@@ -8,8 +8,10 @@ import pytest
 
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
-from cmsac_jax.runner import RunError, train_run
-from cmsac_jax.sweep import check_sweep, find_seed_axis, grid, over_seeds, plan_memory, sweep_markdown, train_sweep
+from cmsac_jax.run_dir import RunError
+from cmsac_jax.runner import train_run
+from cmsac_jax.sweep import find_seed_axis, over_seeds, plan_memory, sweep_markdown, train_sweep
+from cmsac_jax.sweep_grid import check_sweep, grid
 from cmsac_jax.toy import ToyLiftTilt
 from cmsac_jax.training import Hyperparams, make_trainer
 

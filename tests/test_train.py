@@ -48,7 +48,7 @@ def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
     import dataclasses
 
     from cmsac_jax import config as config_lib
-    from cmsac_jax.runner import length_note
+    from cmsac_jax.run_dir import length_note
 
     _, proc = smoke_run
     assert "training cmsac on tray_balance/ellipse" in proc.stderr and "note:" not in proc.stderr  # 1,600: 4 chunks
@@ -62,10 +62,13 @@ def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
 def test_existing_run_folder_is_refused(smoke_run):
     out, _ = smoke_run
     before = (out / "metrics.jsonl").read_text()
-    proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress")
+    proc = run_cli("-X", "importtime", "train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress")
     assert proc.returncode == 2
     assert "already exists and is never overwritten" in proc.stderr and "--resume" in proc.stderr
     assert (out / "metrics.jsonl").read_text() == before
+    # refused before the simulator or jax is loaded (seconds of imports), let alone a program compiled
+    imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
+    assert "cmsac_jax.run_dir" in imported and not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +159,7 @@ def test_resume_may_change_only_the_length_devices_and_schedule(smoke_run):
     import dataclasses
 
     from cmsac_jax import config as config_lib
-    from cmsac_jax.runner import RESUME_MAY_CHANGE, RunError, check_resume_config
+    from cmsac_jax.run_dir import RESUME_MAY_CHANGE, RunError, check_resume_config
 
     out = str(smoke_run[0])
     cfg = config_lib.load(os.path.join(out, "config.yaml"))
@@ -178,7 +181,7 @@ def test_a_changed_section_and_a_swept_key_are_named_plainly(smoke_run, tmp_path
     import dataclasses
 
     from cmsac_jax import config as config_lib
-    from cmsac_jax.runner import RunError, check_resume_config
+    from cmsac_jax.run_dir import RunError, check_resume_config
 
     cfg = config_lib.load(os.path.join(smoke_run[0], "config.yaml"))
     out = tmp_path / "sweep"
@@ -197,7 +200,7 @@ def test_a_changed_section_and_a_swept_key_are_named_plainly(smoke_run, tmp_path
 def test_run_folders_are_refused_or_taken_as_they_are(tmp_path):
     """An empty folder holds nothing to lose; a file, a folder that is not a run, and one run of
     a sweep are refused with the fix that applies to each."""
-    from cmsac_jax.runner import RunError, check_not_sweep_part, prepare_run_dir
+    from cmsac_jax.run_dir import RunError, check_not_sweep_part, prepare_run_dir
 
     (tmp_path / "empty").mkdir()
     prepare_run_dir(str(tmp_path / "empty"), resume=False)
