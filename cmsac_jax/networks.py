@@ -15,6 +15,7 @@ Observations and actions cross this module in two layouts:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, Sequence
 
 import flax.linen as nn
@@ -86,11 +87,15 @@ class Networks:
     def critic(self) -> MLP:
         return MLP(self.hidden_sizes, 1)
 
+    # Jitted (self is static: a frozen dataclass), so an init outside a compiled program is one
+    # program per network shape, not one per random op and layer shape.
+    @partial(jax.jit, static_argnums=0)
     def init_actor(self, key: jax.Array) -> Params:
         keys = jax.random.split(key, self.num_agents)
         dummy = jnp.zeros((self.agent_obs_size,))
         return jax.vmap(lambda k: self.actor.init(k, dummy))(keys)
 
+    @partial(jax.jit, static_argnums=0)
     def init_critic(self, key: jax.Array) -> Params:
         keys = jax.random.split(key, self.num_agents * self.num_phases * 2)
         keys = keys.reshape(self.num_agents, self.num_phases, 2, -1)
