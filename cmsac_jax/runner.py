@@ -34,7 +34,8 @@ from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer
-from cmsac_jax.run_dir import CheckpointError, RunError, check_resume_config, num_chunks, prepare_run_dir, steps_per_chunk
+from cmsac_jax.run_dir import (CheckpointError, RunError, check_resume_config, num_chunks, prepare_run_dir,
+                               steps_per_chunk)
 from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")

@@ -98,7 +98,7 @@ def _score_key(row: dict) -> str:
 
 def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
                 progress=True, plot=True) -> RunResult:
-    from cmsac_jax.runner import check_resume_config, prepare_run_dir
+    from cmsac_jax.run_dir import check_resume_config, prepare_run_dir
 
     points = grid(cfg)
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
