@@ -410,7 +410,7 @@ def typed_axis(axis: str, values: Any) -> list:
 
 
 def _typed_or_raw(axis: str, values: Any) -> list:
-    # A value of the wrong type is refused by sweep.check_sweep, after it refuses a key that
+    # A value of the wrong type is refused by sweep_grid.check_sweep, after it refuses a key that
     # cannot be swept at all (which is the first thing to fix).
     try:
         return typed_axis(axis, values)
