@@ -120,7 +120,8 @@ class TrayBalance(Env):
             self._target_local(params0, 0.0),
             jnp.zeros((), jnp.float32),
         )
-        self._agent_obs_size = int(self._agent_obs(self._fallback).shape[-1])
+        # its shape only: traced, not run (running it compiles each of its ops, about a second on a CPU)
+        self._agent_obs_size = int(jax.eval_shape(self._agent_obs, self._fallback).shape[-1])
         # One trace of a step per state structure serves every program of this env: the training
         # chunk's vmap and the evaluation's reuse it (vmap batches the traced step; it does not
         # run this Python again), which saves seconds of tracing per program. XLA inlines the call.
