@@ -79,6 +79,9 @@ class Networks:
     # (`_stacked_q`; config key algo.critic_inputs)
     critic_inputs: str = "per_critic"
 
+    def __post_init__(self):  # a list of sizes works too: the jitted inits hash this description
+        object.__setattr__(self, "hidden_sizes", tuple(int(h) for h in self.hidden_sizes))
+
     @property
     def actor(self) -> MLP:
         return MLP(self.hidden_sizes, 2 * self.agent_action_size)

@@ -221,3 +221,12 @@ def test_alpha_loss_matches_hand_computation(batch):
     # Entropy below target (log_prob + target_entropy > 0) raises alpha: negative gradient.
     gap = np.sum(valid * (np.asarray(log_prob) + target_entropy), axis=1) / valid.sum()
     np.testing.assert_array_equal(np.sign(grad), -np.sign(gap))
+
+
+def test_a_list_of_hidden_sizes_describes_the_same_networks():
+    """The inits are jitted with the description as a static (hashed) argument: a list of sizes
+    must work as the tuple does, and equal descriptions share one compiled init."""
+    listed = Networks(num_agents=A, num_phases=P, agent_obs_size=O, agent_action_size=ACT, hidden_sizes=[4])
+    assert listed == NETS and hash(listed) == hash(NETS)
+    key = jax.random.PRNGKey(7)
+    jax.tree.map(np.testing.assert_array_equal, listed.init_critic(key), NETS.init_critic(key))
