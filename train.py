@@ -99,10 +99,9 @@ def main(argv=None) -> int:
     try:
         cfg, path = load_config(args)
         out = args.out or os.path.join("runs", f"{os.path.splitext(os.path.basename(path))[0]}-{time.strftime('%Y%m%d-%H%M%S')}")
-        from cmsac_jax.sweep_grid import check_sweep, grid
+        from cmsac_jax.sweep_grid import grid
 
-        if cfg.sweep.axes:
-            check_sweep(cfg)
+        points = grid(cfg) if cfg.sweep.axes else None  # refuses an axis that cannot be swept
         # Refuse an existing folder before importing (let alone compiling) anything heavy.
         from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
 
@@ -121,8 +120,7 @@ def main(argv=None) -> int:
 
         make_trainer = trainer_factory(cfg)
 
-        if cfg.sweep.axes:
-            points = grid(cfg)
+        if points is not None:
             algos = sorted({c.algo.name for _, c in points})
             what = f"a sweep of {len(points)} runs of {' and '.join(algos)}"
         else:

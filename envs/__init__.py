@@ -19,7 +19,7 @@ if "xla_cpu_enable_concurrency_optimized_scheduler" not in _flags and (not _flag
     os.environ["XLA_FLAGS"] = (_flags + " " + _CPU_FLAG).strip()
 
 import importlib
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from envs.tray_config import PHASE_NAMES, TrayBalanceConfig
 
@@ -27,18 +27,26 @@ TRAJECTORIES = ("ellipse", "s_curve", "square", "triangle")
 # square and triangle measure generalization: evaluation only.
 TRAINING_TRAJECTORIES = ("ellipse", "s_curve")
 
-# Each env by name: the module of its class (imported only when an env is built: it loads mujoco,
-# brax and jax), the class's name, its config class and its phases' names. Checking a config
-# needs only the last two, so train.py and evaluate.py refuse bad input without that import.
-_ENVS = {"tray_balance": ("envs.tray_balance", "TrayBalance", TrayBalanceConfig, PHASE_NAMES)}
+
+class _Entry(NamedTuple):
+    """An env by name. Checking a config needs only `config` and `phases`, so train.py and
+    evaluate.py refuse bad input without importing `module` (it loads mujoco, brax and jax)."""
+
+    module: str  # where the env class lives, imported when an env is built
+    cls: str
+    config: type
+    phases: tuple[str, ...]
+
+
+_ENVS = {"tray_balance": _Entry("envs.tray_balance", "TrayBalance", TrayBalanceConfig, PHASE_NAMES)}
 if TYPE_CHECKING:
     from envs.tray_balance import TrayBalance, TrayState
-_LAZY = {"TrayBalance": "envs.tray_balance", "TrayState": "envs.tray_balance"}
+_LAZY = ("TrayBalance", "TrayState")  # names of envs.tray_balance, loaded on first use
 
 
 def __getattr__(name: str):
     if name in _LAZY:
-        return getattr(importlib.import_module(_LAZY[name]), name)
+        return getattr(importlib.import_module(_ENVS["tray_balance"].module), name)
     raise AttributeError(f"module 'envs' has no attribute {name!r}")
 
 
@@ -50,18 +58,19 @@ def _lookup(name: str):
 
 def phase_names(name: str) -> tuple[str, ...]:
     """What each of the env's phases is, by index (tray_balance: lift, target)."""
-    return tuple(_lookup(name)[3])
+    return tuple(_lookup(name).phases)
 
 
 def config_class(name: str) -> type:
     """The frozen dataclass of every parameter ``make(name, ...)`` accepts."""
-    return _lookup(name)[2]
+    return _lookup(name).config
 
 
 def make(name: str, trajectory: str | tuple[str, ...] = "ellipse", **overrides) -> TrayBalance:
     """Builds an env; ``overrides`` are fields of ``config_class(name)``. ``trajectory`` is one
     path family, or a tuple of them (each episode follows one; see ``TrayBalance``)."""
-    module, cls_name, cfg_cls, _ = _lookup(name)
+    entry = _lookup(name)
+    cfg_cls = entry.config
     names = (trajectory,) if isinstance(trajectory, str) else tuple(trajectory)
     bad = [t for t in names if t not in TRAJECTORIES]
     if bad or not names:
@@ -70,7 +79,7 @@ def make(name: str, trajectory: str | tuple[str, ...] = "ellipse", **overrides) 
     for key in overrides:
         if key not in allowed:
             raise ValueError(f"unknown {name} parameter {key!r}; allowed: {', '.join(allowed)}")
-    return getattr(importlib.import_module(module), cls_name)(trajectory, cfg_cls(**overrides))
+    return getattr(importlib.import_module(entry.module), entry.cls)(trajectory, cfg_cls(**overrides))
 
 
 def from_config(env_config, trajectory: str | tuple[str, ...] | None = None) -> TrayBalance:
