@@ -106,7 +106,7 @@ def main(argv=None) -> int:
         from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
 
         prepare_run_dir(out, args.resume)
-        if args.resume and not cfg.sweep.axes:  # a changed learner or env would not take effect (sweeps: train_sweep)
+        if args.resume and points is None:  # a changed learner or env would not take effect (sweeps: train_sweep)
             check_resume_config(out, cfg)
         from cmsac_jax import compile_cache
         from cmsac_jax import sweep as sweep_lib
@@ -129,7 +129,7 @@ def main(argv=None) -> int:
         note = length_note(cfg)
         if note:
             print(note, file=sys.stderr)
-        if cfg.sweep.axes:
+        if points is not None:
             result = sweep_lib.train_sweep(cfg, env, out, make_trainer, Hyperparams.from_config,
                                            resume=args.resume, aliases=TRAY_ALIASES, progress=not args.no_progress)
         else:
