@@ -18,3 +18,10 @@ for m in merger nomerger; do
       --variant ${code}_$m 2>&1 | grep -E "^ +${code}_$m")
   done
 done
+# the gradients at a tie and off one, for both forms (the same: 0.5 / 0.5 at a tie)
+python3 -c "
+import jax, jax.numpy as jnp
+q = jnp.array([[1.0, 1.0], [2.0, 3.0]])
+print('reduction  ', jax.grad(lambda q: jnp.sum(jnp.min(q, axis=1)))(q).tolist())
+print('elementwise', jax.grad(lambda q: jnp.sum(jnp.minimum(q[:, 0], q[:, 1])))(q).tolist())
+" 2>&1 | grep -E "^(reduction|elementwise)"
