@@ -112,14 +112,13 @@ class TrayBalance(Env):
             ),
             jnp.float32,
         )
-        params0 = self._path_params(jax.random.PRNGKey(0), 0)
-        self._fallback = TrayState(
-            self._data0,
-            self._arm_qpos0,
-            params0,
-            self._target_local(params0, 0.0),
-            jnp.zeros((), jnp.float32),
-        )
+        # one small compiled program: run op by op, the path's ops compile one by one (~0.9 s on a CPU)
+        def path_and_target():
+            params = self._path_params(jax.random.PRNGKey(0), 0)
+            return params, self._target_local(params, 0.0)
+
+        params0, target0 = jax.jit(path_and_target)()
+        self._fallback = TrayState(self._data0, self._arm_qpos0, params0, target0, jnp.zeros((), jnp.float32))
         # its shape only: traced, not run (running it compiles each of its ops, about a second on a CPU)
         self._agent_obs_size = int(jax.eval_shape(self._agent_obs, self._fallback).shape[-1])
         # One trace of a step per state structure serves every program of this env: the training
