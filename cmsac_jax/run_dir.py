@@ -53,7 +53,8 @@ def check_resume_config(out: str, cfg: config_lib.Config) -> None:
     changed = [k for k in changed if not any(c.startswith(k + ".") for c in changed)]
     axes = {config_lib.axis_key(k[len("sweep.axes."):]) for k in saved if k.startswith("sweep.axes.")}
     if changed:
-        lines = "; ".join(f"{k} is {wanted.get(k, unset)!r} here but {saved.get(k, unset)!r} in the run"
+        shown = lambda k: "sweep." + k[len("sweep.axes."):] if k.startswith("sweep.axes.") else k  # as --set names it
+        lines = "; ".join(f"{shown(k)} is {wanted.get(k, unset)!r} here but {saved.get(k, unset)!r} in the run"
                           + (" (a sweep axis there: each run has its own value, from sweep.axes)" if k in axes else "")
                           for k in changed)
         raise RunError(

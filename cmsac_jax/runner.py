@@ -162,6 +162,27 @@ def train_run(cfg, env, out, make_trainer, hyperparams_from_config, resume=False
                       resume=resume, aliases=aliases, progress=progress, plot=plot)
 
 
+def _init_args(run_cfgs: Sequence[config_lib.Config], hyperparams_from_config: Callable, batched: bool) -> tuple:
+    """The trainer's init arguments (a key and Hyperparams, stacked along the run axis when
+    batched) and each run's root of evaluation keys, both from its seed."""
+    seeds = [jax.random.PRNGKey(c.train.seed) for c in run_cfgs]
+    init_keys = [jax.random.split(k)[0] for k in seeds]
+    eval_roots = [jax.random.split(k)[1] for k in seeds]
+    hps = [hyperparams_from_config(c.algo) for c in run_cfgs]
+    if not batched:
+        return (init_keys[0], hps[0]), eval_roots
+    stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
+    return (stack(init_keys), stack(hps)), eval_roots
+
+
+def abstract_state(base_cfg: config_lib.Config, run_cfgs: Sequence[config_lib.Config], env: Any,
+                   make_trainer: Callable, hyperparams_from_config: Callable) -> Any:
+    """The stacked training state of a vmapped grid of runs, as shapes only (traced, nothing run or
+    compiled): what a sweep weighs with plan_memory before it writes or trains anything."""
+    init_args, _ = _init_args(run_cfgs, hyperparams_from_config, True)
+    return jax.eval_shape(jax.vmap(make_trainer(base_cfg, env).init), *init_args)
+
+
 def train_runs(
     base_cfg: config_lib.Config,
     run_cfgs: Sequence[config_lib.Config],
@@ -195,19 +216,13 @@ def train_runs(
 
     trainer = make_trainer(base_cfg, env)
     phases = tuple(getattr(env, "phase_names", ()))  # the learning curves' labels
-    hps = [hyperparams_from_config(c.algo) for c in run_cfgs]
-    seeds = [jax.random.PRNGKey(c.train.seed) for c in run_cfgs]
-    init_keys = [jax.random.split(k)[0] for k in seeds]
-    eval_roots = [jax.random.split(k)[1] for k in seeds]
+    init_args, eval_roots = _init_args(run_cfgs, hyperparams_from_config, batched)
 
     if batched:
-        stack = lambda xs: jax.tree.map(lambda *a: np.stack(a), *xs)
-        init_args = (stack(init_keys), stack(hps))
         actor_params = jax.vmap(trainer.actor_params)
         unstack = lambda tree, i: jax.tree.map(lambda x: x[i], tree)
         eval_keys = lambda steps: np.stack([jax.random.fold_in(k, steps) for k in eval_roots])
     else:
-        init_args = (init_keys[0], hps[0])
         actor_params = trainer.actor_params
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)

@@ -23,8 +23,9 @@ import numpy as np
 
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
-from cmsac_jax.runner import RunResult, train_runs
-from cmsac_jax.sweep_grid import STRUCTURAL, grid
+from cmsac_jax.runner import RunResult, abstract_state, train_runs
+from cmsac_jax import sweep_grid
+from cmsac_jax.sweep_grid import grid
 
 # --------------------------------------------------------------------------- memory planning
 
@@ -102,30 +103,30 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
 
     points = grid(cfg)
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
-    groups: dict[tuple, list[int]] = {}
-    for i, (_, c) in enumerate(points):
-        groups.setdefault(tuple(getattr(c.algo, k.split(".")[1]) for k in STRUCTURAL), []).append(i)
+    groups = sweep_grid.programs(cfg, points)
     prepare_run_dir(out, resume)
     if resume and len(groups) > 1:  # before the sweep's own config.yaml is written again (one program: train_runs)
         check_resume_config(out, cfg)
+    programs = [(base, idx, os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out)
+                for values, idx, base in groups]
     if len(groups) > 1:
+        # every program's memory plan before anything is written or trained: a program that cannot
+        # fit is refused before the folder exists and before another program has trained
+        for base, idx, program_out in programs:
+            plan_memory(abstract_state(base, [points[i][1] for i in idx], env, make_trainer, hyperparams_from_config),
+                        len(idx), log=lambda line, where=program_out: print(f"{where}: {line}"))
         os.makedirs(out, exist_ok=True)
-        with open(os.path.join(out, "config.yaml"), "w") as f:
-            f.write(config_lib.dump(cfg))
+        _write_if_changed(os.path.join(out, "config.yaml"), config_lib.dump(cfg))
     runs, result = [None] * len(points), None
-    for values, idx in groups.items():
-        group_cfg = points[idx[0]][1]
-        # the group's structural keys (algo.name) come from its grid points, not the top level
-        base = dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, name=group_cfg.algo.name))
-        program_out = os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out
-        if len(groups) > 1:  # its memory plan and compile lines follow
-            print(f"{program_out}: {len(idx)} runs of {group_cfg.algo.name} in one program", file=sys.stderr)
+    for base, idx, program_out in programs:
+        if len(groups) > 1:  # its compile lines follow
+            print(f"{program_out}: {len(idx)} runs of {base.algo.name} in one program", file=sys.stderr)
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
             hyperparams_from_config, batched=True,
             resume=resume and (len(groups) == 1 or os.path.isdir(program_out)),
             aliases=aliases, progress=progress, plot=plot,
-            before_compile=lambda a, n=len(idx): plan_memory(a, n),
+            before_compile=(lambda a, n=len(idx): plan_memory(a, n)) if len(groups) == 1 else None,
         )
         for i, r in zip(idx, result.runs):
             runs[i] = r
@@ -141,12 +142,23 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     seed_axis = find_seed_axis(summary["axes"])
     if seed_axis is not None and len(summary["axes"][seed_axis]) > 1:
         summary["over_seeds"] = over_seeds(entries, seed_axis, [a for a in summary["axes"] if a != seed_axis], key)
-    with open(os.path.join(out, "sweep.json"), "w") as f:
-        json.dump(summary, f, indent=2)
-    with open(os.path.join(out, "sweep.md"), "w") as f:
-        f.write(sweep_markdown(summary))
+    _write_if_changed(os.path.join(out, "sweep.json"), json.dumps(summary, indent=2))
+    _write_if_changed(os.path.join(out, "sweep.md"), sweep_markdown(summary))
     return RunResult(out=out, runs=runs, summary={"final": entries[0]["final"], "sweep": summary},
                      state=result.state if len(groups) == 1 else None)
+
+
+def _write_if_changed(path: str, text: str) -> None:
+    """Writes `text` to `path` unless the file holds it already: a resume with nothing to do
+    rewrites no file."""
+    try:
+        with open(path) as f:
+            if f.read() == text:
+                return
+    except OSError:
+        pass
+    with open(path, "w") as f:
+        f.write(text)
 
 
 def find_seed_axis(axes: Mapping[str, Any]) -> str | None:

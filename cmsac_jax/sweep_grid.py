@@ -84,3 +84,17 @@ def grid(cfg: config_lib.Config) -> list[tuple[dict, config_lib.Config]]:
             run_cfg = _replace(run_cfg, config_lib.axis_key(k), v)
         points.append((dict(zip(keys, values)), run_cfg))
     return points
+
+
+def programs(cfg: config_lib.Config,
+             points: list[tuple[dict, config_lib.Config]]) -> list[tuple[tuple, list[int], config_lib.Config]]:
+    """The sweep's compiled programs, one per value of its STRUCTURAL keys: each as (those values,
+    its grid points' indices, its base config: the sweep's, with the structural keys of its points)."""
+    groups: dict[tuple, list[int]] = {}
+    for i, (_, c) in enumerate(points):
+        groups.setdefault(tuple(getattr(c.algo, k.split(".")[1]) for k in STRUCTURAL), []).append(i)
+    out = []
+    for values, idx in groups.items():
+        first = points[idx[0]][1]
+        out.append((values, idx, dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, name=first.algo.name))))
+    return out

@@ -94,6 +94,26 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     assert "## Over seeds" in (out / "sweep.md").read_text()
 
 
+def test_every_program_of_a_sweep_is_weighed_before_any_trains_or_is_written(tmp_path, monkeypatch):
+    """A second program that cannot fit is refused before the first trains: no folder is left
+    that would block the same command with a fix (a smaller buffer) next time."""
+    from cmsac_jax import sweep as sweep_lib
+    from cmsac_jax.runner import abstract_state
+    from cmsac_jax.sweep_grid import programs
+
+    cfg = config_lib.load(None, TINY + ["sweep.algo.name=[msac,cmsac]", "sweep.seed=[0,1]"])
+    points = grid(cfg)
+    need = {base.algo.name: sweep_lib.HEADROOM * sum(sweep_lib.memory_terms(abstract_state(
+        base, [points[i][1] for i in idx], ToyLiftTilt(), make_trainer, Hyperparams.from_config)).values())
+        for _, idx, base in programs(cfg, points)}
+    assert need["msac"] < need["cmsac"], need  # MSAC's one critic set per agent against C-MSAC's one per phase
+    monkeypatch.setattr(sweep_lib, "device_memory_bytes", lambda: int(need["msac"] + need["cmsac"]) // 2)
+    out = tmp_path / "algos"
+    with pytest.raises(ConfigError, match="of device memory but"):
+        train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
+    assert not out.exists()
+
+
 def test_over_seeds_groups_runs_that_differ_only_in_their_seed():
     rows = [("cmsac", 0.1, 0, 0.9), ("cmsac", 0.1, 1, 0.7), ("msac", 0.1, 0, 0.5), ("msac", 0.1, 1, 0.6),
             ("cmsac", 0.2, 0, 0.95), ("cmsac", 0.2, 1, None)]
@@ -179,7 +199,7 @@ def test_sweep_resume_continues_the_whole_sweep(sweep_result, tmp_path):
     train_sweep(half, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
     before = {p: p.read_bytes() for p in sorted(out.rglob("*.*")) if p.suffix in (".yaml", ".json", ".jsonl")}
     other_axis = config_lib.load(None, TINY + ["sweep.algo.actor_lr=[0.001,0.005]", "train.total_env_steps=640"])
-    with pytest.raises(RunError, match=r"sweep\.axes\.algo\.actor_lr is \[0\.001, 0\.005\] here but"):
+    with pytest.raises(RunError, match=r"sweep\.algo\.actor_lr is \[0\.001, 0\.005\] here but"):
         train_sweep(other_axis, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
                     progress=False, plot=False)
     assert {p: p.read_bytes() for p in before} == before  # refused before anything was written
@@ -197,11 +217,12 @@ def test_sweep_resume_refuses_a_removed_run_folder_and_finishes_nothing_twice(sw
     cfg, done, _ = sweep_result
     out = tmp_path / "copy"
     shutil.copytree(done, out)
-    files = {p: p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file() and "checkpoints" not in p.parts}
+    files = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in sorted(out.rglob("*"))
+             if p.is_file() and "checkpoints" not in p.parts}
     resumed = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
                           progress=False, plot=False)  # already at its length: nothing is compiled or rewritten
     assert resumed.summary["sweep"]["runs"] == json.loads((done / "sweep.json").read_text())["runs"]
-    assert {p: p.read_bytes() for p in files} == files
+    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in files} == files, "a file was written again"
     shutil.rmtree(out / "run-001")
     with pytest.raises(RunError, match=r"run-001/metrics\.jsonl does not reach the checkpoint's env step 640 \(it is "
                                        r"missing or empty\).*cannot rebuild"):

@@ -71,6 +71,22 @@ def test_existing_run_folder_is_refused(smoke_run):
     assert "cmsac_jax.run_dir" in imported and not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
 
 
+def test_a_sweeps_resume_with_a_changed_key_is_refused_before_jax_is_imported(tmp_path):
+    from cmsac_jax import config as config_lib
+
+    out = tmp_path / "seeds"
+    out.mkdir()
+    cfg = config_lib.load(os.path.join(ROOT, "configs", "smoke.yaml"), ["sweep.seed=[0,1]"])
+    (out / "config.yaml").write_text(config_lib.dump(cfg))
+    proc = run_cli("-X", "importtime", "train.py", "--out", str(out), "--resume", "--set", "sweep.seed=[0,1,2]",
+                   "--no-progress")
+    assert proc.returncode == 2
+    assert "sweep.seed is [0, 1, 2] here but [0, 1] in the run" in proc.stderr, proc.stderr  # as --set names it
+    imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
+    assert "cmsac_jax.run_dir" in imported and not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
+    assert os.listdir(out) == ["config.yaml"]
+
+
 @pytest.fixture(scope="module")
 def killed_and_resumed(smoke_run, tmp_path_factory):
     """A smoke run killed (SIGKILL) once the line and checkpoint of env step 1200 are written; its
@@ -168,10 +184,11 @@ def test_resume_may_change_only_the_length_devices_and_schedule(smoke_run):
                                                                 eval_every=123, checkpoint_every=456))
     check_resume_config(out, longer)
     assert "train.total_env_steps" in RESUME_MAY_CHANGE and "train.seed" not in RESUME_MAY_CHANGE
-    for section, change in [("algo", {"actor_lr": 1.0}), ("train", {"seed": 7}), ("env", {"trajectory": "square"}),
-                            ("sweep", {"axes": {"seed": (0, 1)}})]:
+    for section, change, named in [("algo", {"actor_lr": 1.0}, "algo.actor_lr"), ("train", {"seed": 7}, "train.seed"),
+                                   ("env", {"trajectory": "square"}, "env.trajectory"),
+                                   ("sweep", {"axes": {"seed": (0, 1)}}, "sweep.seed")]:  # as --set names an axis
         changed = dataclasses.replace(cfg, **{section: dataclasses.replace(getattr(cfg, section), **change)})
-        with pytest.raises(RunError, match=f"{section}\\.{next(iter(change))}"):
+        with pytest.raises(RunError, match=re.escape(named + " is ")):
             check_resume_config(out, changed)
 
 
@@ -192,7 +209,7 @@ def test_a_changed_section_and_a_swept_key_are_named_plainly(smoke_run, tmp_path
     with pytest.raises(RunError) as e:
         check_resume_config(str(out), other_lr)
     message = str(e.value)
-    assert "sweep.axes.algo.actor_lr is '(unset)' here but [0.001, 0.0003] in the run" in message, message
+    assert "sweep.algo.actor_lr is '(unset)' here but [0.001, 0.0003] in the run" in message, message
     assert "sweep.axes is" not in message
     assert f"algo.actor_lr is 0.01 here but {cfg.algo.actor_lr!r} in the run (a sweep axis there" in message
 
