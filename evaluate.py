@@ -122,7 +122,7 @@ def default_names(paths: list[str]) -> list[str]:
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
-    runs, named SWEEP/run-NNN; a name that comes twice gets its position in front (0:NAME).
+    runs, named SWEEP/run-NNN; names that two runs share are told apart (`labels`).
     Also, per sweep, its axes and each run's name and grid settings."""
     from cmsac_jax.run_dir import sweep_of
     from cmsac_jax.sweep_grid import grid
@@ -151,12 +151,28 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     for _, run in runs:
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
-    names = [n for n, _ in runs]
-    runs = [(f"{i}:{n}" if names.count(n) > 1 else n, path) for i, (n, path) in enumerate(runs)]
+    runs = list(zip(labels(runs), (path for _, path in runs)))
     for sweep in sweeps:
         for member in sweep["runs"]:
             member["run"] = runs[member.pop("index")][0]
     return runs, sweeps
+
+
+def labels(runs: list[tuple[str, str]]) -> list[str]:
+    """The runs' names in reports: each its own (a folder's name, or SWEEP/run-NNN); where two
+    share one, as many parent folders in front as tell them apart (a/run-000, b/run-000), and
+    where none can (one folder named twice), its position (0-run-000)."""
+    parts = [os.path.normpath(os.path.abspath(path)).split(os.sep) for _, path in runs]
+    depth = [name.count("/") + 1 for name, _ in runs]
+    while True:
+        names = ["/".join(p[-d:]) for p, d in zip(parts, depth)]
+        grow = [i for i, n in enumerate(names) if depth[i] < len(parts[i]) - 1
+                and len({tuple(parts[j]) for j, m in enumerate(names) if m == n}) > 1]
+        if not grow:
+            break
+        for i in grow:
+            depth[i] += 1
+    return [f"{i}-{n}" if names.count(n) > 1 else n for i, n in enumerate(names)]
 
 
 def read_run_config(path: str, drop_sweep: bool = False) -> Any:
@@ -517,8 +533,14 @@ def main(argv=None) -> int:
     except EvalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
-                          not args.no_progress, sweeps)
+    except KeyboardInterrupt:  # before the output folder exists: nothing was written
+        print("\nstopped (Ctrl-C) before the evaluation began; nothing was written", file=sys.stderr)
+        return 130
+    try:
+        return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
+                              not args.no_progress, sweeps)
+    except KeyboardInterrupt:  # run_evaluation has removed its incomplete folder and said so
+        return 130
 
 
 def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> list[dict]:

@@ -113,7 +113,10 @@ def _gpu_target_device(path: str):
     try:
         import jax_plugins.xla_cuda12  # noqa: F401  (the CUDA PJRT plugin, which compiles without a GPU)
     except ImportError:
-        raise SystemExit("--gpu-target needs the CUDA plugin: pip install jax-cuda12-plugin==" + jax.__version__)
+        raise SystemExit(
+            f"--gpu-target needs jax's CUDA plugin, installed outside the environment (README): "
+            f"pip install --target /tmp/cudaplug --no-deps jax-cuda12-plugin=={jax.__version__} "
+            f"jax-cuda12-pjrt=={jax.__version__}, then run with PYTHONPATH=/tmp/cudaplug")
     from jax.experimental import topologies
 
     # run on this machine's CPU; the plugin only compiles (registering its topology needs the CPU-only

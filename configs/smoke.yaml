@@ -1,5 +1,5 @@
-# The same program as default.yaml, tiny, and evaluated on the square too: used by the tests (well
-# under 2 minutes on a 2-core CPU).
+# The same program as default.yaml, tiny, and evaluated on the square too: used by the tests (a
+# couple of minutes at most on a 2-core CPU with an empty compilation cache, most of it compiling).
 env:
   name: tray_balance
   trajectory: ellipse

@@ -64,8 +64,10 @@ def test_all_outputs_appear_with_their_keys(evaluated):
         assert [e["magnitude"] for e in entry["robustness"]] == [0.0, 10.0]
         assert {"magnitude", "target_reward_mean", "target_reward_std"} <= set(entry["robustness"][0])
     names = list(result["runs"])
-    assert names == [f"0:{run.name}", f"1:{run.name}", "seeds/run-000", "seeds/run-001"], \
-        "runs of one folder name are told apart; a sweep's folder stands for its runs"
+    earlier = evaluated_args(out)[3]
+    assert names == [f"{run.parent.name}/{run.name}", f"{os.path.basename(os.path.dirname(earlier))}/{run.name}",
+                     "seeds/run-000", "seeds/run-001"], \
+        "runs of one folder name are told apart by their parent folders; a sweep's folder stands for its runs"
     first, second = result["runs"][names[0]], result["runs"][names[1]]
     assert second["step"] < first["step"]
     # one program for every trajectory and magnitude, shared by all runs, each on its own actor
@@ -103,7 +105,7 @@ def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated):
     _, out, _ = evaluated
     sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
     runs, sweeps = evaluate.expand_runs([sweep, sweep])
-    assert [n for n, _ in runs] == ["0:seeds/run-000", "1:seeds/run-001", "2:seeds/run-000", "3:seeds/run-001"]
+    assert [n for n, _ in runs] == ["0-seeds/run-000", "1-seeds/run-001", "2-seeds/run-000", "3-seeds/run-001"]
     assert [[m["run"] for m in s["runs"]] for s in sweeps] == [[n for n, _ in runs[:2]], [n for n, _ in runs[2:]]]
     assert sweeps[0]["runs"][1]["settings"] == {"seed": 1}
 
@@ -264,15 +266,15 @@ def test_over_seeds_plot_has_no_empty_disturbance_panel_without_magnitudes(tmp_p
     assert widths[1] > 1.8 * widths[0], widths  # bars alone, then bars and curves side by side
 
 
-def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch):
+def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch, capsys):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt  # Ctrl-C while the evaluation program is being built
 
     monkeypatch.setattr(evaluate, "evaluation_program", interrupted)
     out = tmp_path / "o"
-    with pytest.raises(KeyboardInterrupt):
-        evaluate.main(["--run", str(smoke_run[0]), "--out", str(out), "--no-progress"])
+    assert evaluate.main(["--run", str(smoke_run[0]), "--out", str(out), "--no-progress"]) == 130  # as a shell's Ctrl-C
     assert not out.exists()
+    assert f"removed its incomplete {out}" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("edit, message", [
