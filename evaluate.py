@@ -122,7 +122,7 @@ def default_names(paths: list[str]) -> list[str]:
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     """Every run the --run folders name, as (name, folder): a sweep's folder stands for all its
-    runs, named SWEEP/run-NNN; names that two runs share are told apart (`labels`).
+    runs, named SWEEP/run-NNN; names that two runs share are told apart (`run_labels`).
     Also, per sweep, its axes and each run's name and grid settings."""
     from cmsac_jax.run_dir import sweep_of
     from cmsac_jax.sweep_grid import grid
@@ -151,14 +151,14 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     for _, run in runs:
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
-    runs = list(zip(labels(runs), (path for _, path in runs)))
+    runs = list(zip(run_labels(runs), (path for _, path in runs)))
     for sweep in sweeps:
         for member in sweep["runs"]:
             member["run"] = runs[member.pop("index")][0]
     return runs, sweeps
 
 
-def labels(runs: list[tuple[str, str]]) -> list[str]:
+def run_labels(runs: list[tuple[str, str]]) -> list[str]:
     """The runs' names in reports: each its own (a folder's name, or SWEEP/run-NNN); where two
     share one, as many parent folders in front as tell them apart (a/run-000, b/run-000), and
     where none can (one folder named twice), its position (0-run-000)."""

@@ -22,9 +22,9 @@ import jax
 import numpy as np
 
 from cmsac_jax import config as config_lib
+from cmsac_jax import sweep_grid
 from cmsac_jax.config import ConfigError
 from cmsac_jax.runner import RunResult, abstract_state, train_runs
-from cmsac_jax import sweep_grid
 from cmsac_jax.sweep_grid import grid
 
 # --------------------------------------------------------------------------- memory planning
