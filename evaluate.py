@@ -205,25 +205,28 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
 
     cfg = read_run_config(path, drop_sweep=True)
     ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
-    steps = ckpt.steps()
-    if not steps:
-        raise EvalError(f"--run {path}: no finished checkpoint in {path}/checkpoints")
-    if step is None:
-        step = steps[-1]
-    elif step not in steps:
-        raise EvalError(f"--step {step}: {path} has no checkpoint at that step; it has {', '.join(map(str, steps))}")
-    env = envs.from_config(cfg.env)
-    trainer = make_trainer(cfg, env)
-    abstract = trainer.actor_params(jax.eval_shape(trainer.init, jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo)))
-    try:
-        actor, _ = ckpt.restore_actor(step, abstract)
-    except Exception as e:
-        raise EvalError(
-            f"--run {path}: the actor in checkpoint {step} does not match the shapes of its config.yaml "
-            f"({type(e).__name__}: {str(e)[:300]}); was config.yaml edited after training?"
-        ) from None
+    try:  # closed on a refusal too
+        steps = ckpt.steps()
+        if not steps:
+            raise EvalError(f"--run {path}: no finished checkpoint in {path}/checkpoints")
+        if step is None:
+            step = steps[-1]
+        elif step not in steps:
+            raise EvalError(f"--step {step}: {path} has no checkpoint at that step; it has {', '.join(map(str, steps))}")
+        env = envs.from_config(cfg.env)
+        trainer = make_trainer(cfg, env)
+        abstract = trainer.actor_params(jax.eval_shape(trainer.init, jax.random.PRNGKey(0),
+                                                       Hyperparams.from_config(cfg.algo)))
+        try:
+            actor, _ = ckpt.restore_actor(step, abstract)
+        except Exception as e:
+            raise EvalError(
+                f"--run {path}: the actor in checkpoint {step} does not match the shapes of its config.yaml "
+                f"({type(e).__name__}: {str(e)[:300]}); was config.yaml edited after training?"
+            ) from None
+    finally:
+        ckpt.close()
     _check_shapes(actor, abstract, path, step)
-    ckpt.close()
     # the env, the actor's networks and their matmul precision make the policy's program (so
     # C-MSAC's and MSAC's actors share it); the actor's values are its argument
     nets = trainer.nets

@@ -4,8 +4,9 @@ Layout of `<run>/checkpoints/<env_steps>/`:
   state/  the whole TrainState (params, targets, optimizer states, temperatures, RNG, env states,
           counters, replay buffer): enough to resume bit for bit.
   actor/  the actor parameters alone, so evaluation never reads the replay buffer.
-  meta/   JSON: env steps, chunk index, and the shape signature of `state` (path, shape, dtype per
-          leaf), used to refuse a resume whose config changes shapes before anything is restored.
+  meta/   JSON: env steps, chunk index, and the shape signatures of `state` and of the actor (path,
+          shape, dtype per leaf), used to refuse a resume or an evaluation whose config changes
+          shapes before anything is restored.
 
 Saves are asynchronous: `save` returns once the arrays are copied to host memory (so the caller
 may donate or overwrite the device buffers at once; on a CPU the host copy may be a view, and
@@ -118,7 +119,7 @@ class Checkpointer:
         """Starts saving `state` (None: the actor alone, as a sweep's per-run folders do) and the
         actor; returns once they are copied off the device (see `wait`)."""
         items = {"actor": ocp.args.StandardSave(_flat(actor_params))}
-        meta = dict(meta, step=int(step), signature=None)
+        meta = dict(meta, step=int(step), signature=None, actor_signature=shape_signature(actor_params))
         if state is not None:
             items["state"] = ocp.args.StandardSave(_flat(state))
             meta["signature"] = shape_signature(state)
@@ -154,6 +155,11 @@ class Checkpointer:
     def restore_actor(self, step: int, abstract_actor: Any) -> tuple[Any, dict]:
         """The actor parameters alone, into the structure of `abstract_actor`."""
         meta = self.meta(step)
+        mismatch = meta.get("actor_signature") and signature_mismatch(meta["actor_signature"],
+                                                                       shape_signature(abstract_actor))
+        if mismatch:  # refused before orbax starts reading (checkpoints before session 29 have no signature)
+            raise CheckpointError(
+                f"checkpoint {self.directory}/{step}: its actor does not fit this config; its shapes differ:\n{mismatch}")
         target = _flat(_abstract(abstract_actor))
         restored = self._manager.restore(step, args=ocp.args.Composite(actor=ocp.args.StandardRestore(target)))
         return _unflat(restored["actor"], abstract_actor), meta

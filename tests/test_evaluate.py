@@ -307,7 +307,10 @@ def test_a_checkpoint_that_does_not_match_its_config_is_refused(smoke_run, tmp_p
     cfg = (run / "config.yaml").read_text().replace("- 32\n  - 32", "- 16\n  - 16")
     (run / "config.yaml").write_text(cfg)
     assert evaluate.main(["--run", str(run), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
-    assert "does not match the shapes of its config.yaml" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "does not match the shapes of its config.yaml" in err
+    # told from the checkpoint's own actor signature, before orbax reads an array: the leaf and both shapes
+    assert "its actor does not fit this config" in err and "checkpoint has float32[" in err, err
 
 
 def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, monkeypatch):
