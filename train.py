@@ -99,16 +99,15 @@ def main(argv=None) -> int:
     try:
         cfg, path = load_config(args)
         out = args.out or os.path.join("runs", f"{os.path.splitext(os.path.basename(path))[0]}-{time.strftime('%Y%m%d-%H%M%S')}")
-        from cmsac_jax.sweep_grid import grid, programs
+        from cmsac_jax.sweep_grid import grid, programs, root_config
 
         points = grid(cfg) if cfg.sweep.axes else None  # refuses an axis that cannot be swept
         # Refuse an existing folder before importing (let alone compiling) anything heavy.
         from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
 
         prepare_run_dir(out, args.resume)
-        if args.resume:  # a changed learner or env would not take effect; a sweep of one program keeps its base config
-            groups = programs(cfg, points) if points is not None else []
-            check_resume_config(out, groups[0][2] if len(groups) == 1 else cfg)
+        if args.resume:  # a changed learner or env would not take effect
+            check_resume_config(out, cfg if points is None else root_config(cfg, programs(cfg, points)))
         from cmsac_jax import compile_cache
         from cmsac_jax import sweep as sweep_lib
         from cmsac_jax.runner import train_run

@@ -196,7 +196,6 @@ def train_runs(
     aliases: Mapping[str, str] | None = None,
     progress: bool = True,
     plot: bool = True,
-    before_compile: Callable[[Any], None] | None = None,
 ) -> RunResult:
     """The chunk loop for one run (batched=False) or a vmapped grid of runs (batched=True).
 
@@ -204,7 +203,6 @@ def train_runs(
     seeds. aliases: extra report names {new: existing_eval_key}, e.g.
     {"eval/target_reward": "eval/r_target"}, which also hold under every evaluation variant's
     prefix (eval/square/target_reward); the learner itself knows nothing of them.
-    before_compile(abstract_state) runs after shapes are known and before any compilation.
     """
     aliases = dict(aliases or {})
     check_backend(base_cfg)
@@ -228,8 +226,6 @@ def train_runs(
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
     abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args)
-    if before_compile is not None:
-        before_compile(abstract)
 
     root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)

@@ -104,29 +104,28 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     points = grid(cfg)
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
     groups = sweep_grid.programs(cfg, points)
+    several = len(groups) > 1
     prepare_run_dir(out, resume)
-    if resume and len(groups) > 1:  # before the sweep's own config.yaml is written again (one program: train_runs)
-        check_resume_config(out, cfg)
-    programs = [(base, idx, os.path.join(out, "program-" + "-".join(map(str, values))) if len(groups) > 1 else out)
+    if resume:  # before the sweep's own config.yaml is written again
+        check_resume_config(out, sweep_grid.root_config(cfg, groups))
+    programs = [(base, idx, os.path.join(out, "program-" + "-".join(map(str, values))) if several else out)
                 for values, idx, base in groups]
-    if len(groups) > 1:
-        # every program's memory plan before anything is written or trained: a program that cannot
-        # fit is refused before the folder exists and before another program has trained
-        for base, idx, program_out in programs:
-            plan_memory(abstract_state(base, [points[i][1] for i in idx], env, make_trainer, hyperparams_from_config),
-                        len(idx), log=lambda line, where=program_out: print(f"{where}: {line}"))
+    # every program's memory plan before anything is written or trained: a program that cannot
+    # fit is refused before the folder exists and before another program has trained
+    for base, idx, program_out in programs:
+        plan_memory(abstract_state(base, [points[i][1] for i in idx], env, make_trainer, hyperparams_from_config),
+                    len(idx), log=(lambda line, where=program_out: print(f"{where}: {line}")) if several else print)
+    if several:
         os.makedirs(out, exist_ok=True)
         _write_if_changed(os.path.join(out, "config.yaml"), config_lib.dump(cfg))
     runs, result = [None] * len(points), None
     for base, idx, program_out in programs:
-        if len(groups) > 1:  # its compile lines follow
+        if several:  # its compile lines follow
             print(f"{program_out}: {len(idx)} runs of {base.algo.name} in one program", file=sys.stderr)
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
-            hyperparams_from_config, batched=True,
-            resume=resume and (len(groups) == 1 or os.path.isdir(program_out)),
+            hyperparams_from_config, batched=True, resume=resume and (not several or os.path.isdir(program_out)),
             aliases=aliases, progress=progress, plot=plot,
-            before_compile=(lambda a, n=len(idx): plan_memory(a, n)) if len(groups) == 1 else None,
         )
         for i, r in zip(idx, result.runs):
             runs[i] = r
@@ -145,7 +144,7 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     _write_if_changed(os.path.join(out, "sweep.json"), json.dumps(summary, indent=2))
     _write_if_changed(os.path.join(out, "sweep.md"), sweep_markdown(summary))
     return RunResult(out=out, runs=runs, summary={"final": entries[0]["final"], "sweep": summary},
-                     state=result.state if len(groups) == 1 else None)
+                     state=None if several else result.state)
 
 
 def _write_if_changed(path: str, text: str) -> None:

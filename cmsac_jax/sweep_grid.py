@@ -98,3 +98,9 @@ def programs(cfg: config_lib.Config,
         first = points[idx[0]][1]
         out.append((values, idx, dataclasses.replace(cfg, algo=dataclasses.replace(cfg.algo, name=first.algo.name))))
     return out
+
+
+def root_config(cfg: config_lib.Config, groups: list[tuple[tuple, list[int], config_lib.Config]]) -> config_lib.Config:
+    """What the sweep's own folder holds as config.yaml (what --resume is checked against): its one
+    program's base config, or the sweep's config when it runs several programs (`programs`)."""
+    return groups[0][2] if len(groups) == 1 else cfg
