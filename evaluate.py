@@ -112,12 +112,10 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
 
 
 def default_names(paths: list[str]) -> list[str]:
-    """The --run folders' names for the default --out: each folder's own name; where two share it,
-    its parent's name in front (a-run-000, b-run-000); where that is shared too, its position."""
-    parts = [os.path.normpath(os.path.abspath(p)).split(os.sep) for p in paths]
-    names = [p[-1] for p in parts]
-    names = [f"{p[-2]}-{n}" if names.count(n) > 1 and len(p) > 1 and p[-2] else n for p, n in zip(parts, names)]
-    return [f"{i}-{n}" if names.count(n) > 1 else n for i, n in enumerate(names)]
+    """The --run folders' names for the default --out, by `run_labels`' rule with '-' for '/':
+    each folder's own name; where two share it, as many parent names in front as tell them apart
+    (a-run-000, b-run-000); where none can (one folder named twice), its position."""
+    return [label.replace("/", "-") for label in run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths])]
 
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:

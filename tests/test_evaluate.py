@@ -172,7 +172,8 @@ def test_default_output_names_keep_runs_of_the_same_name_apart():
     assert evaluate.default_names(["runs/a", "runs/b"]) == ["a", "b"]
     assert evaluate.default_names(["runs/x/run-000", "runs/y/run-000", "runs/x/run-001"]) == [
         "x-run-000", "y-run-000", "run-001"]
-    assert evaluate.default_names(["a/x/run-000", "b/x/run-000"]) == ["0-x-run-000", "1-x-run-000"]
+    assert evaluate.default_names(["a/x/run-000", "b/x/run-000"]) == ["a-x-run-000", "b-x-run-000"]
+    assert evaluate.default_names(["runs/a", "runs/a"]) == ["0-a", "1-a"]
 
 
 def test_magnitudes_are_taken_once_each_from_the_smallest_up(tmp_path):
