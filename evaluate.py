@@ -53,7 +53,7 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
-    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets its parent folder's name in front)")
+    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets as many parent folders' names in front as tell them apart)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
