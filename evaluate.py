@@ -53,7 +53,7 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
-    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets as many parent folders' names in front as tell them apart)")
+    p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets as many parent folders' names in front as tell them apart; one folder named twice, its position)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
@@ -115,7 +115,11 @@ def default_names(paths: list[str]) -> list[str]:
     """The --run folders' names for the default --out, by `run_labels`' rule with '-' for '/':
     each folder's own name; where two share it, as many parent names in front as tell them apart
     (a-run-000, b-run-000); where none can (one folder named twice), its position."""
-    return [label.replace("/", "-") for label in run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths])]
+    names = []
+    for i, label in enumerate(run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths])):
+        name = label.replace("/", "-")  # a/b-c and a-b/c both give a-b-c: the later one gets its position
+        names.append(f"{i}-{name}" if name in names else name)
+    return names
 
 
 def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:

@@ -174,6 +174,8 @@ def test_default_output_names_keep_runs_of_the_same_name_apart():
         "x-run-000", "y-run-000", "run-001"]
     assert evaluate.default_names(["a/x/run-000", "b/x/run-000"]) == ["a-x-run-000", "b-x-run-000"]
     assert evaluate.default_names(["runs/a", "runs/a"]) == ["0-a", "1-a"]
+    # '/' becomes '-': two labels that then read alike are told apart by position
+    assert evaluate.default_names(["a-b/c", "z/c", "a/b-c", "y/b-c"]) == ["a-b-c", "z-c", "2-a-b-c", "y-b-c"]
 
 
 def test_magnitudes_are_taken_once_each_from_the_smallest_up(tmp_path):
