@@ -1,5 +1,5 @@
 # What plain `python train.py` runs: C-MSAC on the randomized ellipse, sized for a 2-core CPU
-# (about 5½ minutes), with smaller networks and batches than the paper's GPU configs.
+# (about 5.5 minutes), with smaller networks and batches than the paper's GPU configs.
 env:
   name: tray_balance
   trajectory: ellipse
