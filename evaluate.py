@@ -115,9 +115,15 @@ def default_names(paths: list[str]) -> list[str]:
     """The --run folders' names for the default --out, by `run_labels`' rule with '-' for '/':
     each folder's own name; where two share it, as many parent names in front as tell them apart
     (a-run-000, b-run-000); where none can (one folder named twice), its position."""
+    return file_names(run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths]))
+
+
+def file_names(labels: list[str]) -> list[str]:
+    """Runs' labels as parts of file and folder names: '-' for '/' (SWEEP-run-NNN); where two then
+    read alike (a/b-c and a-b/c), the later one's position in front."""
     names = []
-    for i, label in enumerate(run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths])):
-        name = label.replace("/", "-")  # a/b-c and a-b/c both give a-b-c: the later one gets its position
+    for i, label in enumerate(labels):
+        name = label.replace("/", "-")
         names.append(f"{i}-{name}" if name in names else name)
     return names
 
@@ -607,10 +613,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     video_note = None
     programs = {}  # runs with the same env and networks share one program
 
-    stems = []  # the videos' file names: a sweep's run as SWEEP-run-NNN, a clash with its position in front
-    for i, run in enumerate(runs):
-        stem = run.name.replace("/", "-")
-        stems.append(f"{i}-{stem}" if stem in stems else stem)
+    stems = file_names([run.name for run in runs])  # the videos' file names
 
     for run, stem in zip(runs, stems):
         trained_on = run.cfg.env.trajectory
