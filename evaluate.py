@@ -51,7 +51,7 @@ def parse_args(argv=None):
                    help="robustness sweep on each run's training path: standard deviations in newtons of the "
                         "Gaussian force added to every anchor force every 10 steps; '' to skip (default: 0,5,10,20,40)")
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
-    p.add_argument("--video-size", default="640x480", help="WIDTHxHEIGHT of the videos, multiples of 8 up to "
+    p.add_argument("--video-size", default=None, help="with --video: WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
     p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets as many parent folders' names in front as tell them apart; one folder named twice, its position)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -106,9 +106,14 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     for i, run in enumerate(args.run):
         if os.path.realpath(run) in map(os.path.realpath, args.run[:i]):
             raise EvalError(f"--run {run}: given twice; give each run (or sweep) once")
+        if not os.path.exists(run):
+            raise EvalError(f"--run {run}: does not exist; point --run at a folder made by train.py")
         if not os.path.isfile(os.path.join(run, "config.yaml")):
             raise EvalError(f"--run {run}: not a run folder (no config.yaml); point --run at a folder made by train.py")
-    return trajectories, mags, _video_size(args.video_size)
+    if args.video_size is not None and not args.video:
+        raise EvalError("--video-size sets the size of the videos that --video renders; add --video, or drop "
+                        "--video-size")
+    return trajectories, mags, _video_size(args.video_size or "640x480")
 
 
 def default_names(paths: list[str]) -> list[str]:
@@ -529,6 +534,11 @@ def main(argv=None) -> int:
                                    + ("" if args.step is None else f"-{args.step}"))
         if os.path.exists(out):
             raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")
+        from cmsac_jax.run_dir import uncreatable
+
+        problem = uncreatable(out)
+        if problem:
+            raise EvalError(f"--out {out}: {problem}; choose another folder with --out")
         from cmsac_jax import compile_cache
 
         compile_cache.enable()

@@ -21,6 +21,9 @@ TRAY_ALIASES = {
     "eval/lift_reward": "eval/r_lift",
     "eval/on_target_ratio": "eval/on_target",
 }
+# The tray env's weights of its own r_msac (its brax reward, logged as eval/r_msac): fixed at the
+# paper's for a run, since one program trains a whole sweep over algo.msac_weights against one env.
+LOGGED_ONLY = ("msac_lift_weight", "msac_target_weight", "msac_time_weight")
 
 
 def parse_args(argv=None):
@@ -58,6 +61,12 @@ def load_config(args):
     except ValueError as e:
         raise config_lib.ConfigError(f"env.name: {e}") from None
     cfg = config_lib.build(raw, params_class)
+    logged = [k for k in LOGGED_ONLY if k in cfg.env.params]
+    if logged:
+        raise config_lib.ConfigError(
+            f"env.params.{logged[0]}: weighs only the env's own r_msac, logged as eval/r_msac (the paper's MSAC "
+            f"reward, one yardstick for every run); the reward an MSAC run trains on is algo.msac_weights "
+            f"(one weight per phase: {', '.join(envs.phase_names(name))}) and algo.msac_bias: set those instead")
     if cfg.env.trajectory not in envs.TRAJECTORIES:
         raise config_lib.ConfigError(
             f"env.trajectory: {cfg.env.trajectory!r} is not a trajectory; choose one of {', '.join(envs.TRAJECTORIES)}"
@@ -73,6 +82,21 @@ def load_config(args):
     if len(set(extra)) != len(extra):
         raise config_lib.ConfigError(f"train.eval_trajectories: {list(extra)} names a path twice; name each once")
     return cfg, path
+
+
+def check_msac_weights(cfg, points) -> None:
+    """An MSAC run weighs every phase's reward: one weight per phase of the env (each grid point's own)."""
+    import envs
+    from cmsac_jax import config as config_lib
+
+    phases = envs.phase_names(cfg.env.name)
+    for settings, c in points or [({}, cfg)]:
+        n = len(c.algo.msac_weights)
+        if c.algo.name == "msac" and n != len(phases):
+            where = "sweep.algo.msac_weights" if "algo.msac_weights" in settings else "algo.msac_weights"
+            raise config_lib.ConfigError(
+                f"{where}: {list(c.algo.msac_weights)} has {n} weights but {cfg.env.name} has {len(phases)} phases "
+                f"({', '.join(phases)}); give one weight per phase (the default is the paper's [0.85, 0.16])")
 
 
 def trainer_factory(cfg):
@@ -102,6 +126,7 @@ def main(argv=None) -> int:
         from cmsac_jax.sweep_grid import grid, programs, root_config
 
         points = grid(cfg) if cfg.sweep.axes else None  # refuses an axis that cannot be swept
+        check_msac_weights(cfg, points)
         # Refuse an existing folder before importing (let alone compiling) anything heavy.
         from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
 

@@ -320,6 +320,9 @@ def load_raw(path: str | None, overrides: list[str] = ()) -> dict:
                 raw = yaml.safe_load(f) or {}
         except FileNotFoundError:
             raise ConfigError(f"config file {path} does not exist; see configs/ for the shipped ones") from None
+        except IsADirectoryError:
+            raise ConfigError(f"config file {path} is a folder; name a YAML file in it (configs/ holds the "
+                              f"shipped ones), or a run's config.yaml") from None
         except yaml.YAMLError as e:
             raise ConfigError(f"config file {path} is not valid YAML: {e}") from None
         if not isinstance(raw, dict):

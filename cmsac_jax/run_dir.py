@@ -103,6 +103,19 @@ def check_not_sweep_part(out: str) -> None:
                        f"runs; resume the whole sweep: python train.py --out {sweep} --resume")
 
 
+def uncreatable(out: str) -> str | None:
+    """Why the folder `out` (not there yet) cannot be made, or None: its nearest existing parent
+    is a file, or a folder this user cannot write in."""
+    parent = os.path.dirname(os.path.abspath(out))
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        return f"{parent} is a file, so no folder can be made under it"
+    if not os.access(parent, os.W_OK | os.X_OK):
+        return f"{parent} is not writable here"
+    return None
+
+
 def prepare_run_dir(out: str, resume: bool) -> None:
     """Refuses to reuse a folder unless resuming (an empty one holds nothing to lose); refuses
     to resume what is not a run."""
@@ -116,6 +129,9 @@ def prepare_run_dir(out: str, resume: bool) -> None:
         return
     if os.path.exists(out) and not os.path.isdir(out):
         raise RunError(f"--out {out} is a file; choose a folder with --out")
+    problem = uncreatable(out)
+    if problem:
+        raise RunError(f"--out {out}: {problem}; choose another folder with --out")
     if os.path.isdir(out) and os.listdir(out):
         fix = ("pass --resume to continue that run, or choose another folder with --out"
                if os.path.isfile(os.path.join(out, "config.yaml")) else "choose another folder with --out")

@@ -196,13 +196,15 @@ def train_runs(
     aliases: Mapping[str, str] | None = None,
     progress: bool = True,
     plot: bool = True,
+    on_train: Callable[[], None] | None = None,
 ) -> RunResult:
     """The chunk loop for one run (batched=False) or a vmapped grid of runs (batched=True).
 
     Every run config shares `base_cfg`'s shapes; they differ only in traced hyperparameters and
     seeds. aliases: extra report names {new: existing_eval_key}, e.g.
     {"eval/target_reward": "eval/r_target"}, which also hold under every evaluation variant's
-    prefix (eval/square/target_reward); the learner itself knows nothing of them.
+    prefix (eval/square/target_reward); the learner itself knows nothing of them. on_train is
+    called once the runs are known to train (not already at their length), before any file is written.
     """
     aliases = dict(aliases or {})
     check_backend(base_cfg)
@@ -259,6 +261,8 @@ def train_runs(
     elif resume:
         print(f"{out} has no checkpoint yet (stopped before its first save): training from the start",
               file=sys.stderr)
+    if on_train is not None:
+        on_train()
     for r in runs:
         os.makedirs(r.out, exist_ok=True)
     run_ckpts = [root_ckpt] if not batched else [

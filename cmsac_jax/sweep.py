@@ -115,9 +115,13 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     for base, idx, program_out in programs:
         plan_memory(abstract_state(base, [points[i][1] for i in idx], env, make_trainer, hyperparams_from_config),
                     len(idx), log=(lambda line, where=program_out: print(f"{where}: {line}")) if several else print)
+    # several programs: the sweep's own config.yaml (a fresh sweep's before anything trains; a
+    # resumed one's once a program has steps left, so a finished sweep rewrites no file)
+    write_root = lambda: _write_if_changed(os.path.join(out, "config.yaml"), config_lib.dump(cfg))
     if several:
         os.makedirs(out, exist_ok=True)
-        _write_if_changed(os.path.join(out, "config.yaml"), config_lib.dump(cfg))
+        if not resume:
+            write_root()
     runs, result = [None] * len(points), None
     for base, idx, program_out in programs:
         if several:  # its compile lines follow
@@ -125,7 +129,7 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
             hyperparams_from_config, batched=True, resume=resume and (not several or os.path.isdir(program_out)),
-            aliases=aliases, progress=progress, plot=plot,
+            aliases=aliases, progress=progress, plot=plot, on_train=write_root if several and resume else None,
         )
         for i, r in zip(idx, result.runs):
             runs[i] = r

@@ -20,7 +20,7 @@ class TrayBalanceConfig:
     physics_dt: float = 0.004  # s
     solver_iterations: int = 2  # 2 / 4: within 0.05 mm of a converged solve (docs/environment.md)
     ls_iterations: int = 4
-    tray_mass: float = 5.5  # kg: 13.5 N per anchor, 13.5% of range
+    tray_mass: float = 5.5  # kg: with the ball, 13.7 N per anchor, 13.7% of range
     tray_half: float = 0.4  # m: the tray is 0.8 x 0.8
     tray_half_thickness: float = 0.01  # m: 0.02 thick
     ball_radius: float = 0.03  # m

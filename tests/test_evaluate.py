@@ -235,6 +235,7 @@ def test_a_policy_gone_to_nan_ends_each_episode_as_nonfinite_and_scores_zero(scr
     "args, message",
     [
         (["--run", "configs"], "not a run folder (no config.yaml)"),
+        (["--run", "runs-that-are-not-there"], "--run runs-that-are-not-there: does not exist"),
         (["--run", "SMOKE", "--run", "SMOKE/"], "given twice; give each run (or sweep) once"),
         (["--trajectories", "ellipse,circle"], "--trajectories: unknown circle"),
         (["--trajectories", ""], "--trajectories: none given; choose from"),
@@ -244,8 +245,9 @@ def test_a_policy_gone_to_nan_ends_each_episode_as_nonfinite_and_scores_zero(scr
         (["--disturbance", "inf"], "--disturbance: magnitudes must be finite numbers >= 0"),
         (["--disturbance", "a,b"], "--disturbance: cannot read"),
         (["--step", "7"], "--step 7: "),
-        (["--video-size", "640"], "--video-size: cannot read '640'"),
-        (["--video-size", "2000x100"], "multiples of 8, at most 1280x960"),
+        (["--video", "--video-size", "640"], "--video-size: cannot read '640'"),
+        (["--video", "--video-size", "2000x100"], "multiples of 8, at most 1280x960"),
+        (["--video-size", "320x240"], "--video-size sets the size of the videos that --video renders; add --video"),
     ],
 )
 def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args, message):
@@ -292,6 +294,15 @@ def test_a_run_config_edited_by_hand_is_named(smoke_run, tmp_path, capsys, edit,
     err = capsys.readouterr().err
     assert f"error: --run {run}: {run / 'config.yaml'} does not load (" in err and message in err, err
     assert "restore it as train.py wrote it" in err and "Traceback" not in err
+
+
+def test_an_output_folder_under_a_file_is_refused_before_any_work(smoke_run, capsys):
+    run, _ = smoke_run
+    before = (run / "config.yaml").read_bytes()
+    assert evaluate.main(["--run", str(run), "--out", str(run / "config.yaml" / "eval"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "config.yaml is a file, so no folder can be made under it; choose another folder with --out" in err, err
+    assert (run / "config.yaml").read_bytes() == before
 
 
 def test_existing_output_folder_is_never_overwritten(evaluated, capsys):

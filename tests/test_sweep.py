@@ -92,6 +92,14 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     want = np.mean([finals["run-002"][key], finals["run-003"][key]])
     assert groups["msac"]["mean"][key] == pytest.approx(want)
     assert "## Over seeds" in (out / "sweep.md").read_text()
+    # resumed at its length with a key a resume may change: neither program trains, and no file
+    # (the sweep's own config.yaml included) is written again
+    files = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in sorted(out.rglob("*"))
+             if p.is_file() and "checkpoints" not in p.parts}
+    again = config_lib.load(None, TINY + ["sweep.algo.name=[cmsac,msac]", "sweep.seed=[0,1]", "train.eval_episodes=2"])
+    train_sweep(again, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True, progress=False,
+                plot=False)
+    assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in files} == files, "a file was written again"
 
 
 def test_every_program_of_a_sweep_is_weighed_before_any_trains_or_is_written(tmp_path, monkeypatch):
