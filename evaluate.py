@@ -120,7 +120,17 @@ def default_names(paths: list[str]) -> list[str]:
     """The --run folders' names for the default --out, by `run_labels`' rule with '-' for '/':
     each folder's own name; where two share it, as many parent names in front as tell them apart
     (a-run-000, b-run-000); where none can (one folder named twice), its position."""
-    return file_names(run_labels([(os.path.basename(os.path.normpath(p)), p) for p in paths]))
+    return file_names(run_labels([(own_name(p), p) for p in paths]))
+
+
+def own_name(path: str) -> str:
+    """A --run folder's name in reports: its own, or SWEEP/run-NNN for a sweep's run, as when the
+    whole sweep is evaluated."""
+    from cmsac_jax.run_dir import sweep_of
+
+    name = os.path.basename(os.path.normpath(path))
+    sweep = sweep_of(path)
+    return name if sweep is None else f"{os.path.basename(os.path.normpath(sweep))}/{name}"
 
 
 def file_names(labels: list[str]) -> list[str]:
@@ -149,7 +159,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
             raise EvalError(f"--run {path}: holds one program's training state of the sweep {parent}, not runs; "
                             f"evaluate the sweep (--run {parent}) or its runs ({parent}/run-000 ...)")
         if not cfg.sweep.axes:
-            runs.append((name, path))
+            runs.append((own_name(path), path))
             continue
         members = []
         for i, (settings, _) in enumerate(grid(cfg)):

@@ -108,6 +108,10 @@ def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated):
     assert [n for n, _ in runs] == ["0-seeds/run-000", "1-seeds/run-001", "2-seeds/run-000", "3-seeds/run-001"]
     assert [[m["run"] for m in s["runs"]] for s in sweeps] == [[n for n, _ in runs[:2]], [n for n, _ in runs[2:]]]
     assert sweeps[0]["runs"][1]["settings"] == {"seed": 1}
+    # one of its runs on its own keeps the sweep's name, as in the whole sweep's evaluation
+    alone = os.path.join(sweep, "run-001")
+    assert [n for n, _ in evaluate.expand_runs([alone])[0]] == ["seeds/run-001"]
+    assert evaluate.default_names([alone, "runs/run-001"]) == ["seeds-run-001", "run-001"]
 
 
 def test_a_sweeps_program_folder_is_refused_with_the_sweep_to_evaluate(evaluated, tmp_path):
