@@ -5,18 +5,95 @@ script can parse its arguments and set XLA's flags before jax starts."""
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 
 
 # The options that most scripts share, and what they mean in every one of them.
 COMMON_HELP = {
     "--config": "the run config whose sizes are measured (a YAML file under configs/)",
     "--set": "a config override KEY=VALUE, e.g. train.num_envs=1024 (repeatable)",
-    "--out": "also write the results as JSON to this file (default: print only)",
+    "--out": "also write the results as JSON to this new file, never overwritten (default: print only)",
 }
+
+
+def positive(text: str) -> int:
+    """An argparse type: an integer > 0 (a count of steps, updates, chunks ...)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {text!r}") from None
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {value}")
+    return value
+
+
+def nonnegative(text: str) -> int:
+    """An argparse type: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
+    return value
+
+
+def counts(text: str) -> list[int]:
+    """An argparse type: comma-separated integers > 0, one row each (e.g. 256,512)."""
+    try:
+        values = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers > 0 such as 256,512, got {text!r}") from None
+    if any(v <= 0 for v in values):
+        raise argparse.ArgumentTypeError(f"every value must be > 0, got {text}")
+    return values
+
+
+def out_file(text: str) -> str:
+    """An argparse type for --out: a JSON file that does not exist yet, in a folder that can be
+    made. Checked before any measurement, so that no result is lost at the end, and none
+    already written is overwritten."""
+    if os.path.isdir(text):
+        raise argparse.ArgumentTypeError(f"{text} is a folder; name a JSON file, e.g. {os.path.join(text, 'bench.json')}")
+    if os.path.exists(text):
+        raise argparse.ArgumentTypeError(f"{text} exists and is never overwritten; choose another file")
+    parent = os.path.dirname(os.path.abspath(text))
+    while not os.path.exists(parent):
+        parent = os.path.dirname(parent)
+    if not os.path.isdir(parent):
+        raise argparse.ArgumentTypeError(f"{parent} is a file, so {text} cannot be written; choose another path")
+    return text
+
+
+def refuse_own_keys(sets: list[str], own: dict[str, str | None]) -> None:
+    """Refuses a --set of a key the script sets itself (own: key -> the option that sets it, or
+    None for a fixed size), which would otherwise be overridden without a word."""
+    for s in sets:
+        key = s.partition("=")[0].strip()
+        if key in own:
+            how = f"use {own[key]} instead" if own[key] else "this script fixes it (see its --help)"
+            print(f"error: --set {s}: {key} is set by this script; {how}", file=sys.stderr)
+            raise SystemExit(2)
+
+
+def run(main) -> None:
+    """Runs a script's main: a bad config (a missing file, an unknown key, a bad value) ends with
+    its message and exit code 2, as train.py's do, not a traceback."""
+    sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # the repo's packages
+    from cmsac_jax.config import ConfigError
+
+    try:
+        main()
+    except ConfigError as e:
+        print(f"error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 class _Parser(argparse.ArgumentParser):
     def add_argument(self, *args, **kwargs):
+        if args and args[0] == "--out":
+            kwargs.setdefault("type", out_file)
         if kwargs.get("help") is None and args and args[0].startswith("-"):
             # argparse shows no default for an option without help
             kwargs["help"] = COMMON_HELP.get(args[0], "(default: %(default)s)")

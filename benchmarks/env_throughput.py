@@ -107,14 +107,14 @@ def measure(make, env, batch, steps):
 
 def main():
     ap = cli.parser(__doc__)
-    ap.add_argument("--batch-sizes", default="64,1024,16384", help="comma-separated env copies per row")
-    ap.add_argument("--steps", type=int, default=200, help="timed control steps per row (one lax.scan)")
+    ap.add_argument("--batch-sizes", type=cli.counts, default="64,1024,16384", help="comma-separated env copies per row")
+    ap.add_argument("--steps", type=cli.positive, default=200, help="timed control steps per row (one lax.scan)")
     ap.add_argument("--trajectory", default="ellipse", help="the target path the env follows (ellipse, s_curve, square, triangle)")
     ap.add_argument("--env-set", action="append", default=[], metavar="KEY=VALUE",
                     help="env config override, e.g. ik_iterations=1 (repeatable)")
     ap.add_argument("--out", default=None, help="write results as JSON here")
     args = ap.parse_args()
-    batches = [int(b) for b in args.batch_sizes.split(",")]
+    batches = args.batch_sizes
 
     from cmsac_jax.config import ConfigError, parse_override
 
@@ -139,9 +139,11 @@ def main():
             )
 
     print(f"\n{'batch':>7} {'mjx_step/s':>14} {'env_step/s':>14} {'env/mjx':>8}")
+    ratios = []  # the target's figure (env step / plain mjx.step), in the JSON as in the table
     for batch in batches:
         a = next(r for r in rows if r["batch"] == batch and r["kind"] == "mjx_step")
         b = next(r for r in rows if r["batch"] == batch and r["kind"] == "env_step")
+        ratios.append({"batch": batch, "env_over_mjx": b["steps_per_s"] / a["steps_per_s"]})
         print(
             f"{batch:7d} {a['steps_per_s']:14,.0f} {b['steps_per_s']:14,.0f} "
             f"{b['steps_per_s'] / a['steps_per_s']:8.2f}"
@@ -160,9 +162,9 @@ def main():
             env_overrides=overrides,
         )
         with open(args.out, "w") as f:
-            json.dump(dict(meta=meta, results=rows), f, indent=2)
+            json.dump(dict(meta=meta, results=rows, ratios=ratios), f, indent=2)
         print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

@@ -45,7 +45,7 @@ def make_body(fn, wrt):
 
 def main():
     ap = cli.parser(__doc__)
-    ap.add_argument("--repeats", type=int, default=200, help="passes per timed call (one lax.scan)")
+    ap.add_argument("--repeats", type=cli.positive, default=200, help="passes per timed call (one lax.scan)")
     ap.add_argument("--passes", default=",".join(PASSES), help="comma-separated subset of the passes above")
     ap.add_argument("--tiles", default="0,16,32,64", help="rows per program; 0: fused_mlp's choice")
     ap.add_argument("--chunks", default="32,64,128", help="comma-separated fused_mlp.TUNING['chunk'] values")
@@ -86,4 +86,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

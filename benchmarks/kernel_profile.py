@@ -58,8 +58,8 @@ def main():
                     help="the part of the iteration to trace (see above)")
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--repeats", type=int, default=10, help="repeats of the part in the traced scan")
-    ap.add_argument("--top", type=int, default=40, help="kernels printed, longest first (the JSON keeps all)")
+    ap.add_argument("--repeats", type=cli.positive, default=10, help="repeats of the part in the traced scan")
+    ap.add_argument("--top", type=cli.positive, default=40, help="kernels printed, longest first (the JSON keeps all)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     cfg, env, trainer, hp = trainer_for(args.config, args.set)
@@ -100,4 +100,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

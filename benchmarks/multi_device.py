@@ -30,9 +30,9 @@ def parse_args():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--devices", default="1,2,4", help="comma-separated device counts, one pair of rows each")
-    ap.add_argument("--runs", type=int, default=8, help="runs in the sweep rows (0: no sweep rows)")
-    ap.add_argument("--chunks", type=int, default=2, help="timed chunks after the compiling one")
+    ap.add_argument("--devices", type=cli.counts, default="1,2,4", help="comma-separated device counts, one pair of rows each")
+    ap.add_argument("--runs", type=cli.nonnegative, default=8, help="runs in the sweep rows (0: no sweep rows)")
+    ap.add_argument("--chunks", type=cli.positive, default=2, help="timed chunks after the compiling one")
     ap.add_argument("--weak", action="store_true", help="num_envs and buffer_capacity per device, not in total")
     ap.add_argument("--toy", action="store_true", help="the toy task (cmsac_jax.toy) instead of the config's env")
     ap.add_argument("--cpu-devices", type=int, default=0, help="pretend the CPU is this many devices (a check)")
@@ -82,10 +82,10 @@ def main():
     from common import load_config, make_env, report
     from cmsac_jax.run_dir import num_chunks
 
-    device_counts = [int(x) for x in args.devices.split(",")]
+    device_counts = args.devices
     available = jax.device_count()
     if max(device_counts) > available:
-        raise SystemExit(f"--devices {args.devices}: only {available} device(s) visible")
+        raise SystemExit(f"--devices {','.join(map(str, device_counts))}: only {available} device(s) visible")
     load = _toy_config if args.toy else (lambda sets: load_config(args.config, sets))
     base = load(args.set)
     env = _toy_env() if args.toy else make_env(base)
@@ -131,4 +131,4 @@ def _toy_env():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

@@ -47,7 +47,7 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--iterations", type=int, default=50, help="repeats of each part in its timed scan")
+    ap.add_argument("--iterations", type=cli.positive, default=50, help="repeats of each part in its timed scan")
     ap.add_argument("--parts", default=None, help="comma-separated subset of the parts to time")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
@@ -145,4 +145,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

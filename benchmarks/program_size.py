@@ -132,11 +132,42 @@ def _gpu_target_device(path: str):
     return topology.devices[0]
 
 
+def variant(text: str) -> tuple[str, list[str]]:
+    """An argparse type: NAME or NAME:key=value,key=value (a value may be a list: [16,16])."""
+    import argparse
+
+    name, colon, rest = text.partition(":")
+    if not re.fullmatch(r"[A-Za-z0-9_.+-]+", name):
+        raise argparse.ArgumentTypeError(f"{text!r}: NAME (letters, digits, _ . + -) comes first, then ':' and "
+                                         f"the config keys, e.g. bf16:algo.matmul_precision=bfloat16")
+    sets, depth, part = [], 0, ""
+    for ch in rest:  # commas inside [...] belong to a list value
+        depth += (ch == "[") - (ch == "]")
+        if ch == "," and depth == 0:
+            sets.append(part)
+            part = ""
+        else:
+            part += ch
+    sets = [x for x in sets + [part] if x]
+    if colon and not sets or any("=" not in x for x in sets):
+        raise argparse.ArgumentTypeError(f"{text!r}: after ':' come key=value settings separated by commas, "
+                                         f"e.g. {name}:algo.matmul_precision=bfloat16")
+    return name, sets
+
+
+def hlo_file(text: str) -> str:
+    import argparse
+
+    if not os.path.isfile(text):
+        raise argparse.ArgumentTypeError(f"{text} is not a file; name an .hlo.txt or .hlo.txt.gz that --hlo-dir wrote")
+    return text
+
+
 def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--variant", action="append", default=None,
+    ap.add_argument("--variant", action="append", default=None, type=variant,
                     help="NAME or NAME:key=value,key=value; repeatable (none given: one variant, default, at the config)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--hlo-dir", default=None,
@@ -145,7 +176,7 @@ def main():
                     help="compile for a GPU this machine does not have: a GpuTargetConfigProto text file, e.g. "
                          "benchmarks/h100_target.txtpb (needs the jax-cuda12-plugin package, no GPU and no "
                          "driver; XLA picks its kernels without autotuning, so the counts approximate the GPU's)")
-    ap.add_argument("--from-hlo", action="append", default=[],
+    ap.add_argument("--from-hlo", action="append", default=[], type=hlo_file,
                     help="count a saved optimized HLO (.hlo.txt or .hlo.txt.gz, e.g. one that --hlo-dir wrote on a GPU) "
                          "instead of compiling; repeatable; prints the loop body's longest kernel chain")
     args = ap.parse_args()
@@ -170,10 +201,9 @@ def main():
 
     target = _gpu_target_device(args.gpu_target) if args.gpu_target else None
 
-    variants = []
-    for v in args.variant or ["default"]:
-        name, _, sets = v.partition(":")
-        variants.append((name, [s for s in sets.split(",") if s]))
+    variants = args.variant or [("default", [])]
+    own = {"train.updates_per_step": None, "train.buffer_capacity": None, "train.num_envs": None}
+    cli.refuse_own_keys(args.set + [x for _, sets in variants for x in sets], own)
     rows = []
     for name, sets in variants:
         cfg = load_config(args.config, args.set + sets + ["train.updates_per_step=4", "train.buffer_capacity=1000",
@@ -207,4 +237,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

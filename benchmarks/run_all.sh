@@ -6,6 +6,9 @@
 set -uo pipefail
 out=$(realpath -m "${1:-runs/bench}")
 cd "$(dirname "$0")/.."
+if compgen -G "$out/*.json" > /dev/null; then  # each benchmark would refuse its own file: say so once
+  echo "error: $out already holds results, which are never overwritten; name another folder" >&2; exit 2
+fi
 mkdir -p "$out"
 export PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$out/gpu.txt" || true

@@ -81,6 +81,8 @@ def main():
                          "either, checkpoints count as plain chunks)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
+    if not os.path.exists(args.run):
+        raise SystemExit(f"error: {args.run} does not exist; name a run folder made by train.py, or its metrics.jsonl")
     folder = args.run if os.path.isdir(args.run) else None
     here = folder or os.path.dirname(os.path.abspath(args.run))  # a metrics file may sit in its run folder
     timing, every = args.timing, args.checkpoint_every
@@ -100,9 +102,10 @@ def main():
     for k, v in out.items():
         print(f"{k:>22s}  {v:.2f}" if isinstance(v, float) else f"{k:>22s}  {v}")
     if args.out:
+        os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
         with open(args.out, "w") as f:
             json.dump(out, f, indent=2)
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

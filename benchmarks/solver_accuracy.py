@@ -30,10 +30,10 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--settings", default="4/8,3/6,2/4,2/3,1/4", help="iterations/ls_iterations, comma-separated")
     ap.add_argument("--ref", default="50/50", help="the converged reference solve, iterations/ls_iterations")
-    ap.add_argument("--copies", type=int, default=256, help="states compared (env copies)")
-    ap.add_argument("--warmup", type=int, default=25,
+    ap.add_argument("--copies", type=cli.positive, default=256, help="states compared (env copies)")
+    ap.add_argument("--warmup", type=cli.nonnegative, default=25,
                     help="control steps under random forces that spread the states before the test")
-    ap.add_argument("--steps", type=int, default=25, help="control steps that every setting takes from those states")
+    ap.add_argument("--steps", type=cli.positive, default=25, help="control steps that every setting takes from those states")
     ap.add_argument("--noise", type=float, default=0.05, help="random force around hover, in action units")
     ap.add_argument("--seed", type=int, default=0, help="seed of the reset states and the forces")
     ap.add_argument("--out", default=None)
@@ -104,4 +104,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

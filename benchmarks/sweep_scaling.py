@@ -21,8 +21,8 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--runs", default="1,4,16", help="comma-separated run counts, one row each")
-    ap.add_argument("--chunks", type=int, default=2, help="timed chunks after the compiling one")
+    ap.add_argument("--runs", type=cli.counts, default="1,4,16", help="comma-separated run counts, one row each")
+    ap.add_argument("--chunks", type=cli.positive, default=2, help="timed chunks after the compiling one")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.sweep import memory_terms
@@ -31,7 +31,7 @@ def main():
     init = jax.jit(jax.vmap(trainer.init, in_axes=(0, None)))
     chunk = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0)
     rows = []
-    for r in [int(x) for x in args.runs.split(",")]:
+    for r in args.runs:
         state = init(jax.random.split(jax.random.PRNGKey(0), r), hp)
         t = time.perf_counter()
         state, m = chunk(state)
@@ -46,12 +46,12 @@ def main():
                      "state_gib": sum(memory_terms(state).values()) / 2**30,
                      "env_steps_per_s": r * cfg.train.num_envs * cfg.train.chunk_iterations / dt})
         del state
-    base = rows[0]["chunk_s"]
+    first = rows[0]  # the ratio's name says which row it is against (1 run at the defaults)
     for row in rows:
-        row["time_vs_1_run"] = row["chunk_s"] / base
+        row[f"time_vs_{first['runs']}_run" + ("s" if first["runs"] > 1 else "")] = row["chunk_s"] / first["chunk_s"]
     report(f"sweep scaling: {cfg.algo.name}, {cfg.train.num_envs} envs/run, G={cfg.train.updates_per_step}",
            rows, args.out)
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

@@ -20,8 +20,8 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--chunks", type=int, default=3, help="timed chunks after the compiling one")
-    ap.add_argument("--evals", type=int, default=0, help="timed evaluations after a compiling one")
+    ap.add_argument("--chunks", type=cli.positive, default=3, help="timed chunks after the compiling one")
+    ap.add_argument("--evals", type=cli.nonnegative, default=0, help="timed evaluations after a compiling one")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     from cmsac_jax.run_dir import num_chunks, steps_per_chunk
@@ -57,4 +57,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

@@ -21,14 +21,16 @@ def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--batch-sizes", default="256,512", help="comma-separated algo.batch_size values, one row each")
-    ap.add_argument("--updates", type=int, default=200, help="updates per timed call (one lax.scan)")
+    ap.add_argument("--batch-sizes", type=cli.counts, default="256,512", help="comma-separated algo.batch_size values, one row each")
+    ap.add_argument("--updates", type=cli.positive, default=200, help="updates per timed call (one lax.scan)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
+    cli.refuse_own_keys(args.set, {"algo.batch_size": "--batch-sizes", "train.updates_per_step": "--updates",
+                                   "train.buffer_capacity": None, "train.num_envs": None})
     from cmsac_jax.training import Hyperparams, make_trainer
 
     rows = []
-    for batch in [int(b) for b in args.batch_sizes.split(",")]:
+    for batch in args.batch_sizes:
         cfg = load_config(args.config, args.set + [f"algo.batch_size={batch}", f"train.updates_per_step={args.updates}",
                                                    "train.buffer_capacity=100000", "train.num_envs=64"])
         env = make_env(cfg)
@@ -48,4 +50,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    cli.run(main)

@@ -180,3 +180,36 @@ def test_compare_runs_reports_the_other_paths_a_run_was_evaluated_on(tmp_path):
     assert "last2_mean/eval/square/target_reward" not in members[1]
     group = compare_runs.group_summary(members)  # over the runs that have it
     assert group["last2_mean/eval/square/target_reward mean"] == pytest.approx(0.65)
+
+
+def test_bad_benchmark_arguments_are_refused_before_any_measurement(tmp_path):
+    """Counts, --out and --variant are checked as the command line is read: a measurement never
+    runs to its end only to fail writing, and a file already written is never replaced."""
+    import argparse
+
+    import cli
+
+    assert cli.counts("256,512") == [256, 512] and cli.positive("3") == 3 and cli.nonnegative("0") == 0
+    for parse, text, message in [(cli.counts, "0", "every value must be > 0"), (cli.counts, "2,x", "such as 256,512"),
+                                 (cli.positive, "-1", "expected an integer > 0, got -1"),
+                                 (cli.nonnegative, "-1", "expected an integer >= 0")]:
+        with pytest.raises(argparse.ArgumentTypeError, match=message):
+            parse(text)
+    done = tmp_path / "done.json"
+    done.write_text("{}")
+    assert cli.out_file(str(tmp_path / "new" / "x.json")) == str(tmp_path / "new" / "x.json")
+    for path, message in [(tmp_path, "is a folder; name a JSON file"), (done, "exists and is never overwritten"),
+                          (done / "x.json", "is a file, so")]:
+        with pytest.raises(argparse.ArgumentTypeError, match=message):
+            cli.out_file(str(path))
+    assert done.read_text() == "{}"
+    # a list value keeps its commas; a name with '=' (a ':' mistyped) is not taken as a name
+    assert program_size.variant("h:algo.hidden_sizes=[16,16],algo.batch_size=8") == (
+        "h", ["algo.hidden_sizes=[16,16]", "algo.batch_size=8"])
+    assert program_size.variant("default") == ("default", [])
+    for text in ("bf16=algo.matmul_precision=bfloat16", "bf16:algo.matmul_precision", "bf16:"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            program_size.variant(text)
+    with pytest.raises(SystemExit):  # a key the script sets itself would be overridden without a word
+        cli.refuse_own_keys(["algo.batch_size=4"], {"algo.batch_size": "--batch-sizes"})
+    cli.refuse_own_keys(["algo.tau=0.01"], {"algo.batch_size": "--batch-sizes"})
