@@ -18,6 +18,7 @@ from __future__ import annotations
 import collections
 import glob
 import os
+import shutil
 import tempfile
 
 import jax
@@ -80,9 +81,12 @@ def main():
     run = scan_repeats(body, args.repeats)
     jax.block_until_ready(run(carry))
     trace_dir = tempfile.mkdtemp(prefix="kernel_profile_")
-    with jax.profiler.trace(trace_dir):
-        jax.block_until_ready(run(carry))
-    events = device_events(trace_dir)
+    try:
+        with jax.profiler.trace(trace_dir):
+            jax.block_until_ready(run(carry))
+        events = device_events(trace_dir)
+    finally:  # the trace is read into events: nothing is left behind in /tmp
+        shutil.rmtree(trace_dir, ignore_errors=True)
     per = args.repeats * (cfg.train.updates_per_step if args.part == "updates" else 1)
     by_op = collections.defaultdict(lambda: [0, 0.0])
     for name, us in events:

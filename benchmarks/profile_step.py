@@ -43,6 +43,10 @@ def timed_scan(body, carry, iterations: int) -> float:
     return best / iterations
 
 
+# every part the profile can time, in its table's order
+PARTS = ("physics", "ik", "env_step", "reset", "act", "replay_insert", "estimate_J", "updates")
+
+
 def main():
     ap = cli.parser(__doc__)
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
@@ -51,6 +55,10 @@ def main():
     ap.add_argument("--parts", default=None, help="comma-separated subset of the parts to time")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
+    wanted = args.parts.split(",") if args.parts else list(PARTS)
+    unknown = sorted(set(wanted) - set(PARTS))
+    if unknown:  # before the setup (about 20 s on a CPU) that the parts need
+        ap.error(f"--parts: unknown {unknown}; choose from {', '.join(PARTS)}")
     from cmsac_jax.acting import where_copies
     from cmsac_jax.phases import estimate_returns
     from cmsac_jax.replay import Transition, insert
@@ -119,10 +127,7 @@ def main():
         "estimate_J": (estimate, (state.learner, key), "once"),
         "updates": (updates, (state.learner, key), "G updates"),
     }
-    wanted = args.parts.split(",") if args.parts else list(parts)
-    unknown = sorted(set(wanted) - set(parts))
-    if unknown:
-        raise SystemExit(f"unknown --parts {unknown}; choose from {list(parts)}")
+    assert tuple(parts) == PARTS, "PARTS names every part, in order"
     rows = []
     for name in wanted:
         body, carry, what = parts[name]
