@@ -17,26 +17,24 @@ COMMON_HELP = {
 }
 
 
-def positive(text: str) -> int:
-    """An argparse type: an integer > 0 (a count of steps, updates, chunks ...)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {text!r}") from None
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"expected an integer > 0, got {value}")
-    return value
+def _integer(least: int):
+    """An argparse type: an integer of at least `least`."""
+    bound = "> 0" if least == 1 else f">= {least}"
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer {bound}, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"expected an integer {bound}, got {value}")
+        return value
+
+    return parse
 
 
-def nonnegative(text: str) -> int:
-    """An argparse type: an integer >= 0."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {value}")
-    return value
+positive = _integer(1)  # a count of steps, updates, chunks ...
+nonnegative = _integer(0)
 
 
 def counts(text: str) -> list[int]:
@@ -58,11 +56,11 @@ def out_file(text: str) -> str:
         raise argparse.ArgumentTypeError(f"{text} is a folder; name a JSON file, e.g. {os.path.join(text, 'bench.json')}")
     if os.path.exists(text):
         raise argparse.ArgumentTypeError(f"{text} exists and is never overwritten; choose another file")
-    parent = os.path.dirname(os.path.abspath(text))
-    while not os.path.exists(parent):
-        parent = os.path.dirname(parent)
-    if not os.path.isdir(parent):
-        raise argparse.ArgumentTypeError(f"{parent} is a file, so {text} cannot be written; choose another path")
+    from cmsac_jax.run_dir import uncreatable  # train.py's own check of --out
+
+    problem = uncreatable(text)
+    if problem:
+        raise argparse.ArgumentTypeError(f"{problem}; choose another path")
     return text
 
 

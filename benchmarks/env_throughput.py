@@ -144,10 +144,7 @@ def main():
         a = next(r for r in rows if r["batch"] == batch and r["kind"] == "mjx_step")
         b = next(r for r in rows if r["batch"] == batch and r["kind"] == "env_step")
         ratios.append({"batch": batch, "env_over_mjx": b["steps_per_s"] / a["steps_per_s"]})
-        print(
-            f"{batch:7d} {a['steps_per_s']:14,.0f} {b['steps_per_s']:14,.0f} "
-            f"{b['steps_per_s'] / a['steps_per_s']:8.2f}"
-        )
+        print(f"{batch:7d} {a['steps_per_s']:14,.0f} {b['steps_per_s']:14,.0f} {ratios[-1]['env_over_mjx']:8.2f}")
 
     if args.out:
         os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
