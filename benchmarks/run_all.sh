@@ -17,7 +17,7 @@ status=0
 bench() {  # name, seconds allowed, command...
   local name=$1 limit=$2; shift 2
   echo "== $name (at most ${limit} s): $*"
-  timeout "$limit" "$@" 2>&1 | grep -v "Failed to import warp" | tee "$out/$name.log"
+  timeout "$limit" "$@" 2>&1 | grep --line-buffered -v "Failed to import \(mujoco_\)\?warp" | tee "$out/$name.log"
   local rc=${PIPESTATUS[0]}
   [ "$rc" -eq 0 ] || { echo "== $name exited $rc"; status=1; }
 }

@@ -37,6 +37,9 @@ def timeline(rows: list[dict], checkpoint_every: int | None, process_s: float | 
     both evaluated and followed a checkpoint counts as an evaluation. compile_s: the summary's
     (compiled before the loop); None: the first chunk compiled."""
     chunks = [r for r in rows if r["env_steps"] > 0]
+    if not chunks:
+        raise SystemExit("run_timeline.py: the run has not finished a chunk yet (its metrics hold only the "
+                         "step-0 evaluation); time it once it has trained")
     if not any("eval/env_steps" in r for r in chunks):
         raise SystemExit("run_timeline.py: the metrics carry no eval/env_steps (a run from an older runner), so "
                          "the chunks that evaluated cannot be told apart")

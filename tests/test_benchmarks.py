@@ -10,6 +10,7 @@ import pytest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "benchmarks"))
 import compare_runs  # noqa: E402
 import program_size  # noqa: E402
+import run_timeline  # noqa: E402
 
 BODY = """\
   %p = (s32[], f32[4]{0}) parameter(0)
@@ -213,3 +214,24 @@ def test_bad_benchmark_arguments_are_refused_before_any_measurement(tmp_path):
     with pytest.raises(SystemExit):  # a key the script sets itself would be overridden without a word
         cli.refuse_own_keys(["algo.batch_size=4"], {"algo.batch_size": "--batch-sizes"})
     cli.refuse_own_keys(["algo.tau=0.01"], {"algo.batch_size": "--batch-sizes"})
+
+
+def test_run_timeline_splits_a_runs_chunks_into_compile_evaluations_checkpoints_and_training():
+    # chunks of 100 env steps: the first compiled (5 s), evaluations at 200 and 600 (0.5 s more),
+    # a checkpoint at 300 whose save shows in the next chunk's time (0.3 s more), plain chunks 1 s
+    walls, last_eval, rows = [5.0, 1.5, 1.0, 1.3, 1.0, 1.5], 0, [{"env_steps": 0, "wall_s": 0.0, "eval/env_steps": 0}]
+    for i, dt in enumerate(walls):
+        steps = 100 * (i + 1)
+        last_eval = steps if steps in (200, 600) else last_eval
+        rows.append({"env_steps": steps, "wall_s": rows[-1]["wall_s"] + dt, "eval/env_steps": last_eval})
+    out = run_timeline.timeline(rows, checkpoint_every=300, process_s=20.0)
+    assert out["first_chunk_s"] == pytest.approx(5.0)
+    assert (out["training_chunks"], out["evaluations"], out["checkpoints_seen"]) == (5, 2, 1)
+    assert out["plain_chunk_median_s"] == pytest.approx(1.0)
+    assert out["evaluation_extra_s"] == pytest.approx(1.0)
+    assert out["checkpoint_extra_s"] == pytest.approx(0.3)
+    assert out["loop_s"] == pytest.approx(11.3)
+    assert out["before_loop_and_after_s"] == pytest.approx(8.7)
+    # a run stopped before its first chunk (only the step-0 evaluation) is named as such
+    with pytest.raises(SystemExit, match="not finished a chunk"):
+        run_timeline.timeline(rows[:1], checkpoint_every=300)

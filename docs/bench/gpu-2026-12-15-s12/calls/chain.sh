@@ -15,7 +15,7 @@ upd() {  # name, code dir, then XLA_FLAGS=... and/or config keys
   (( $(date +%s) - t0 < ${L:-585} - (${PAPER:-0} == 1 ? 290 : 100) )) || { echo "== $name skipped: out of time"; return; }
   echo "== $name at $(( $(date +%s) - t0 )) s"
   (cd $dir && env PYTHONPATH=/tmp/site:$PWD "${envs[@]}" timeout ${T:-80} python3 benchmarks/update_throughput.py --config $p \
-    --batch-sizes 512 --updates 1000 "${sets[@]}" --out $R/$name.json 2>&1 | grep -E "cmsac|rror|ailed" | tee $R/$name.log)
+    --batch-sizes 512 --updates 1000 "${sets[@]}" --out $R/$name.json 2>&1 | grep --line-buffered -E "cmsac|rror|ailed" | tee $R/$name.log)
   tar czf $OUT/r.tgz -C /tmp r  # what has run so far comes back even if the call is cut short
 }
 upd old bench_base
@@ -26,7 +26,7 @@ upd new_again $root
 upd shared $root algo.critic_inputs=shared
 upd new_previous_nomerger $root XLA_FLAGS=$merger algo.actor_critics=previous
 (( $(date +%s) - t0 < ${L:-585} - (${PAPER:-0} == 1 ? 230 : 60) )) && (cd $root && PYTHONPATH=/tmp/site:$root timeout 60 python3 benchmarks/program_size.py --config $p --variant new \
-  --variant previous:algo.actor_critics=previous --hlo-dir $R/hlo 2>&1 | grep -E "^ +(new|previous)" | tee $R/program_size.txt)
+  --variant previous:algo.actor_critics=previous --hlo-dir $R/hlo 2>&1 | grep --line-buffered -E "^ +(new|previous)" | tee $R/program_size.txt)
 # PAPER=1: then the paper run with this code at the defaults, seed 0, in what is left of L seconds (default 585)
 left=$(( ${L:-585} - 20 - $(date +%s) + t0 ))
 if [[ ${PAPER:-0} == 1 ]] && (( left > 150 )); then

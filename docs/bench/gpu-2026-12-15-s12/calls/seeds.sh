@@ -19,7 +19,7 @@ for spec in "$@"; do
   echo "== $name at $(el) s, $left s for it: ${sets[*]}"
   s=$(date +%s.%N)
   timeout $left python3 train.py --config $config --out /tmp/$name --no-progress "${sets[@]}" 2>&1 \
-    | grep -v "import warp\|mujoco_warp" | tee $OUT/r/$name.log | tail -4
+    | grep --line-buffered -v "import warp\|mujoco_warp" | tee $OUT/r/$name.log | tail -4
   python3 -c "import sys; print('process_s', round(float(sys.argv[2]) - float(sys.argv[1]), 1))" $s $(date +%s.%N) | tee -a $OUT/r/$name.log
   rm -rf /tmp/$name/checkpoints /tmp/$name/program-*/checkpoints; tar czf $OUT/$name.tgz -C /tmp $name
 done
