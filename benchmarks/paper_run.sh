@@ -7,8 +7,9 @@ set -euo pipefail
 config=${1:?config}; out=${2:?output run folder}; shift 2
 cd "$(dirname "$0")/.."
 export PYTHONUNBUFFERED=1
+quiet() { grep --line-buffered -v "Failed to import \(mujoco_\)\?warp"; }  # each line as it comes, less the warp notices
 t0=$(date +%s.%N)
-python3 train.py --config "$config" --out "$out" --no-progress "$@" 2>&1 | grep --line-buffered -v "Failed to import \(mujoco_\)\?warp"
+python3 train.py --config "$config" --out "$out" --no-progress "$@" 2>&1 | quiet
 t1=$(date +%s.%N)
 python3 - "$out" "$t0" "$t1" <<'PY'
 import json, sys
@@ -23,4 +24,4 @@ timing = {"process_s": t1 - t0, "compile_s": s.get("compile_s"), "train_loop_s":
 json.dump(timing, open(f"{out}/timing.json", "w"), indent=2)
 print(json.dumps(timing, indent=2))
 PY
-[ "${EVAL:-1}" = 0 ] || python3 evaluate.py --run "$out" --no-progress --out "$out/eval" 2>&1 | grep --line-buffered -v "Failed to import \(mujoco_\)\?warp"
+[ "${EVAL:-1}" = 0 ] || python3 evaluate.py --run "$out" --no-progress --out "$out/eval" 2>&1 | quiet
