@@ -3,7 +3,8 @@ r"""Which device kernels one part of the training iteration launches, and how lo
 Traces `--repeats` repeats of a part inside one compiled scan with `jax.profiler`, reads the
 trace back (`jax.profiler.ProfileData`) and groups the device events by kernel name:
 launches per repeat, total microseconds per repeat and share of the busy time. On a GPU these
-are the CUDA kernels (and copies) of the device plane; on a CPU, the XLA thunks.
+are the CUDA kernels (and copies) of the device plane; on a CPU, the XLA thunks that hold no
+other thunk (a while loop's own event spans its body's, so only the body's are counted).
 
   updates    one iteration's G gradient updates (trainer.learn) on a full buffer at the config's
              sizes; figures are per update (the iteration's one draw of J_k reset states included)
@@ -46,11 +47,21 @@ def device_events(trace_dir: str):
     else:
         for plane in data.planes:
             for line in plane.lines:
-                for e in line.events:
-                    stats = dict(e.stats)
-                    if "hlo_op" in stats and not e.name.startswith("end:"):
-                        events.append((str(stats["hlo_op"]), e.duration_ns / 1e3))
+                thunks = [(e.start_ns, e.end_ns, str(dict(e.stats)["hlo_op"])) for e in line.events
+                          if "hlo_op" in dict(e.stats) and not e.name.startswith("end:")]
+                events += leaf_thunks(thunks)
     return events
+
+
+def leaf_thunks(thunks):
+    """(name, duration_us) of the thunks of one CPU thread that hold no other thunk.
+
+    A while (or conditional, or call) thunk spans the thunks of its body that ran on the same
+    thread, so counting it too would count that time twice; its body's thunks on other threads
+    are on their own lines."""
+    thunks = sorted(thunks, key=lambda t: (t[0], -t[1]))
+    return [(name, (end - start) / 1e3) for i, (start, end, name) in enumerate(thunks)
+            if i + 1 == len(thunks) or thunks[i + 1][0] >= end]
 
 
 def main():

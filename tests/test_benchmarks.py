@@ -9,6 +9,7 @@ import pytest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "benchmarks"))
 import compare_runs  # noqa: E402
+import kernel_profile  # noqa: E402
 import program_size  # noqa: E402
 import run_timeline  # noqa: E402
 
@@ -235,3 +236,26 @@ def test_run_timeline_splits_a_runs_chunks_into_compile_evaluations_checkpoints_
     # a run stopped before its first chunk (only the step-0 evaluation) is named as such
     with pytest.raises(SystemExit, match="not finished a chunk"):
         run_timeline.timeline(rows[:1], checkpoint_every=300)
+
+
+def test_kernel_profile_on_a_cpu_counts_a_loops_body_and_not_the_loop_around_it(tmp_path):
+    """On a CPU a while thunk's event spans its body's thunks: only the thunks holding no other count."""
+    # one thread: a loop around two thunks, then a thunk after it; an event that starts as its parent does
+    thunks = [(0, 100_000, "while.1"), (10_000, 40_000, "a"), (50_000, 90_000, "b"), (100_000, 120_000, "c"),
+              (200_000, 260_000, "call.2"), (200_000, 230_000, "d")]
+    assert kernel_profile.leaf_thunks(thunks) == [("a", 30.0), ("b", 40.0), ("c", 20.0), ("d", 30.0)]
+
+    import jax
+    import jax.numpy as jnp
+
+    trips = 7
+    f = jax.jit(lambda x: jax.lax.fori_loop(0, trips, lambda i, x: jnp.tanh(x @ x) * 0.5 + x, x))
+    x = jnp.full((64, 64), 0.01)
+    jax.block_until_ready(f(x))
+    with jax.profiler.trace(str(tmp_path)):
+        jax.block_until_ready(f(x))
+    events = kernel_profile.device_events(str(tmp_path))
+    names = [name for name, _ in events]
+    assert names and not [n for n in names if n.startswith("while")], names
+    # the body's thunks, once per trip, wherever the trip ran
+    assert max(names.count(n) for n in set(names)) == trips, names
