@@ -47,10 +47,23 @@ def device_events(trace_dir: str):
     else:
         for plane in data.planes:
             for line in plane.lines:
-                thunks = [(e.start_ns, e.end_ns, str(dict(e.stats)["hlo_op"])) for e in line.events
-                          if "hlo_op" in dict(e.stats) and not e.name.startswith("end:")]
+                thunks = [(e.start_ns, e.end_ns, str(op)) for e in line.events
+                          if (op := dict(e.stats).get("hlo_op")) is not None and not e.name.startswith("end:")]
                 events += leaf_thunks(thunks)
     return events
+
+
+def traced_events(fn, *args):
+    """device_events of one call of fn(*args), after a first call that compiles it; the trace is
+    read into the list and removed, so nothing is left behind in /tmp."""
+    jax.block_until_ready(fn(*args))
+    trace_dir = tempfile.mkdtemp(prefix="kernel_profile_")
+    try:
+        with jax.profiler.trace(trace_dir):
+            jax.block_until_ready(fn(*args))
+        return device_events(trace_dir)
+    finally:
+        shutil.rmtree(trace_dir, ignore_errors=True)
 
 
 def leaf_thunks(thunks):
@@ -89,15 +102,7 @@ def main():
         body = lambda s: jax.vmap(env.step)(s, action)
         carry = state.env_state
 
-    run = scan_repeats(body, args.repeats)
-    jax.block_until_ready(run(carry))
-    trace_dir = tempfile.mkdtemp(prefix="kernel_profile_")
-    try:
-        with jax.profiler.trace(trace_dir):
-            jax.block_until_ready(run(carry))
-        events = device_events(trace_dir)
-    finally:  # the trace is read into events: nothing is left behind in /tmp
-        shutil.rmtree(trace_dir, ignore_errors=True)
+    events = traced_events(scan_repeats(body, args.repeats), carry)
     per = args.repeats * (cfg.train.updates_per_step if args.part == "updates" else 1)
     by_op = collections.defaultdict(lambda: [0, 0.0])
     for name, us in events:

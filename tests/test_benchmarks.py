@@ -238,7 +238,7 @@ def test_run_timeline_splits_a_runs_chunks_into_compile_evaluations_checkpoints_
         run_timeline.timeline(rows[:1], checkpoint_every=300)
 
 
-def test_kernel_profile_on_a_cpu_counts_a_loops_body_and_not_the_loop_around_it(tmp_path):
+def test_kernel_profile_on_a_cpu_counts_a_loops_body_and_not_the_loop_around_it():
     """On a CPU a while thunk's event spans its body's thunks: only the thunks holding no other count."""
     # one thread: a loop around two thunks, then a thunk after it; an event that starts as its parent does
     thunks = [(0, 100_000, "while.1"), (10_000, 40_000, "a"), (50_000, 90_000, "b"), (100_000, 120_000, "c"),
@@ -250,12 +250,7 @@ def test_kernel_profile_on_a_cpu_counts_a_loops_body_and_not_the_loop_around_it(
 
     trips = 7
     f = jax.jit(lambda x: jax.lax.fori_loop(0, trips, lambda i, x: jnp.tanh(x @ x) * 0.5 + x, x))
-    x = jnp.full((64, 64), 0.01)
-    jax.block_until_ready(f(x))
-    with jax.profiler.trace(str(tmp_path)):
-        jax.block_until_ready(f(x))
-    events = kernel_profile.device_events(str(tmp_path))
-    names = [name for name, _ in events]
+    names = [name for name, _ in kernel_profile.traced_events(f, jnp.full((64, 64), 0.01))]
     assert names and not [n for n in names if n.startswith("while")], names
     # the body's thunks, once per trip, wherever the trip ran
     assert max(names.count(n) for n in set(names)) == trips, names
