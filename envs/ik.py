@@ -58,18 +58,20 @@ class ArmKinematics:
         self.upper = jnp.asarray(mj_model.jnt_range[:, 1], jnp.float32)
         self._data = mjx.make_data(self.model)
         self.hand_dofs = _separate_chains(mj_model, self.site_bodies)
+        # One trace of the arms' kinematics serves the IK step and the residual (each call after the
+        # first reuses it, in tracing, vmap and lowering alike); XLA inlines the call.
+        self._jit_kinematics = jax.jit(lambda qpos: mjx.kinematics(self.model, self._data.replace(qpos=qpos)))
 
     @property
     def nq(self) -> int:
         return self.mj_model.nq
 
     def _kinematics(self, qpos: jax.Array) -> mjx.Data:
-        d = self._data.replace(qpos=qpos)
-        return mjx.com_pos(self.model, mjx.kinematics(self.model, d))
+        return mjx.com_pos(self.model, self._jit_kinematics(qpos))
 
     def hands(self, qpos: jax.Array) -> tuple[jax.Array, jax.Array]:
         """Hand poses: positions (n_hands, 3), rotations (n_hands, 3, 3)."""
-        d = mjx.kinematics(self.model, self._data.replace(qpos=qpos))
+        d = self._jit_kinematics(qpos)
         return d.site_xpos[self.site_ids], d.site_xmat[self.site_ids]
 
     def ik_step(

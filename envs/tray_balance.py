@@ -352,7 +352,8 @@ class TrayBalance(Env):
         # A non-finite copy is terminated and replaced by the last finite state
         # (or the nominal start); its obs/reward are never non-finite.
         finite = _all_finite(new)
-        fallback = jax.tree.map(lambda a, b: jnp.where(_all_finite(ps), a, b), ps, self._fallback)
+        was_finite = _all_finite(ps)
+        fallback = jax.tree.map(lambda a, b: jnp.where(was_finite, a, b), ps, self._fallback)
         new = jax.tree.map(lambda a, b: jnp.where(finite, a, b), new, fallback)
 
         r = self.rewards(new)
