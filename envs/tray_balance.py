@@ -14,6 +14,8 @@ on an episode reset lives there, because brax's AutoResetWrapper restores only
 
 from __future__ import annotations
 
+import functools
+
 import jax
 import jax.numpy as jnp
 import mujoco
@@ -61,6 +63,81 @@ def _canonical(q: jax.Array) -> jax.Array:
     return jnp.where(q[0] < 0, -q, q)
 
 
+class Mechanics:
+    """The tray, the ball, the anchors and the arms with their IK: the part of the env that its
+    paths, rewards and episode length leave alone. ``mechanics(config)`` builds one per scene in
+    a process, so every env of a config (one over other paths included, as the
+    evaluation on unseen paths is) steps through one jitted ``advance``: its physics and IK are
+    traced once, and batched once per batch size, for every program of the process. XLA
+    inlines the call."""
+
+    def __init__(self, p: scene.SceneParams, n_substeps: int, ik_iterations: int, ik_damping: float):
+        self.n_substeps, self.ik_iterations = n_substeps, ik_iterations
+        self.mj_model = mujoco.MjModel.from_xml_string(scene.physics_xml(p))
+        self.sys = mjx.put_model(self.mj_model)
+        self.arms_model = mujoco.MjModel.from_xml_string(scene.arms_xml(p))
+        self.arms = ik.ArmKinematics(self.arms_model, scene.grip_site_names(), ik_damping)
+        self.anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
+        self.anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
+        self.advance = jax.jit(self._advance)
+
+    def anchors(self, qpos: jax.Array) -> jax.Array:
+        """(4, 3) anchor positions in the world."""
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        return qpos[:3] + self.anchor_local @ rot.T
+
+    def hand_targets(self, qpos: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """Where the hands must be: (4, 3) positions, (4, 3, 3) rotations."""
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        return self.anchors(qpos), rot @ self.anchor_rot
+
+    def anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
+        """Generalized force of world-frame forces (4, 3) at the anchors.
+
+        The tray's free joint takes the net force (world frame) and the net torque
+        about its centre of mass in the tray's own frame (MuJoCo's free-joint
+        angular dofs are body-local): sum_i a_i x (R^T F_i).
+        """
+        rot = bmath.quat_to_3x3(qpos[3:7])
+        torque = jnp.sum(jnp.cross(self.anchor_local, force @ rot), axis=0)
+        qfrc = jnp.zeros(self.sys.nv)
+        return qfrc.at[0:3].set(jnp.sum(force, axis=0)).at[3:6].set(torque)
+
+    def physics_step(self, data: mjx.Data, force: jax.Array) -> mjx.Data:
+        """One control step: n_substeps of mjx.step with the anchor forces
+        re-applied at the anchors' current positions each substep."""
+
+        def substep(d, _):
+            d = d.replace(qfrc_applied=self.anchor_qfrc(d.qpos, force))
+            return mjx.step(self.sys, d), None
+
+        data, _ = jax.lax.scan(substep, data, None, length=self.n_substeps)
+        return data
+
+    def follow_anchors(self, arm_qpos: jax.Array, qpos: jax.Array) -> jax.Array:
+        """ik_iterations DLS steps of the arms towards the anchors of ``qpos``."""
+        tpos, trot = self.hand_targets(qpos)
+        return jax.lax.fori_loop(
+            0, self.ik_iterations, lambda _, q: self.arms.ik_step(q, tpos, trot), arm_qpos
+        )
+
+    def _advance(self, data: mjx.Data, arm_qpos: jax.Array, force: jax.Array) -> tuple[mjx.Data, jax.Array]:
+        """One control step of the physics under the anchor forces, then the arms after the anchors."""
+        data = self.physics_step(data, force)
+        return data, self.follow_anchors(arm_qpos, data.qpos)
+
+
+def mechanics(config: TrayBalanceConfig) -> Mechanics:
+    """The one ``Mechanics`` in this process of the fields of ``config`` that it depends on (an
+    env of another episode length, reward or disturbance shares it)."""
+    return _mechanics(config.scene_params(), config.n_substeps, config.ik_iterations, config.ik_damping)
+
+
+@functools.lru_cache(maxsize=None)
+def _mechanics(p: scene.SceneParams, n_substeps: int, ik_iterations: int, ik_damping: float) -> Mechanics:
+    return Mechanics(p, n_substeps, ik_iterations, ik_damping)
+
+
 class TrayBalance(Env):
     """The C-MSAC tray-balancing task as a brax env."""
 
@@ -82,15 +159,10 @@ class TrayBalance(Env):
         self.trajectories = names
         self._several = not isinstance(trajectory, str)
         self.config = cfg = config
-        p = cfg.scene_params()
-        self.scene_params = p
-        self.mj_model = mujoco.MjModel.from_xml_string(scene.physics_xml(p))
-        self.sys = mjx.put_model(self.mj_model)
-        arms_model = mujoco.MjModel.from_xml_string(scene.arms_xml(p))
-        self.arms = ik.ArmKinematics(arms_model, scene.grip_site_names(), cfg.ik_damping)
-
-        self._anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
-        self._anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
+        self.scene_params = cfg.scene_params()
+        self.mechanics = mech = mechanics(cfg)
+        self.mj_model, self.sys, self.arms = mech.mj_model, mech.sys, mech.arms
+        self._anchor_local, self._anchor_rot = mech.anchor_local, mech.anchor_rot
         h, t = cfg.tray_half, cfg.tray_half_thickness
         self._tray_corners = jnp.asarray(
             [[sx * h, sy * h, sz * t] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], jnp.float32
@@ -104,7 +176,7 @@ class TrayBalance(Env):
         start_anchors = np.asarray(self._anchor_local) + np.asarray(self._start_pos)
         self._arm_qpos0 = jnp.asarray(
             ik.solve_ik_numpy(
-                arms_model,
+                mech.arms_model,
                 scene.grip_site_names(),
                 start_anchors,
                 np.asarray(self._anchor_rot),
@@ -175,49 +247,30 @@ class TrayBalance(Env):
 
     def anchors(self, qpos: jax.Array) -> jax.Array:
         """(4, 3) anchor positions in the world."""
-        rot = bmath.quat_to_3x3(qpos[3:7])
-        return qpos[:3] + self._anchor_local @ rot.T
+        return self.mechanics.anchors(qpos)
 
     def hand_targets(self, qpos: jax.Array) -> tuple[jax.Array, jax.Array]:
         """Where the hands must be: (4, 3) positions, (4, 3, 3) rotations."""
-        rot = bmath.quat_to_3x3(qpos[3:7])
-        return self.anchors(qpos), rot @ self._anchor_rot
+        return self.mechanics.hand_targets(qpos)
 
     def target_world(self, ps: TrayState) -> jax.Array:
         qpos = ps.data.qpos
         return qpos[:3] + bmath.quat_to_3x3(qpos[3:7]) @ ps.target
 
-    # -- physics ----------------------------------------------------------------
+    # -- physics (Mechanics: shared by every env of this config) ----------------
 
     def _anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
-        """Generalized force of world-frame forces (4, 3) at the anchors.
-
-        The tray's free joint takes the net force (world frame) and the net torque
-        about its centre of mass in the tray's own frame (MuJoCo's free-joint
-        angular dofs are body-local): sum_i a_i x (R^T F_i).
-        """
-        rot = bmath.quat_to_3x3(qpos[3:7])
-        torque = jnp.sum(jnp.cross(self._anchor_local, force @ rot), axis=0)
-        qfrc = jnp.zeros(self.sys.nv)
-        return qfrc.at[0:3].set(jnp.sum(force, axis=0)).at[3:6].set(torque)
+        """Generalized force of world-frame forces (4, 3) at the anchors."""
+        return self.mechanics.anchor_qfrc(qpos, force)
 
     def physics_step(self, data: mjx.Data, force: jax.Array) -> mjx.Data:
         """One control step: n_substeps of mjx.step with the anchor forces
         re-applied at the anchors' current positions each substep."""
-
-        def substep(d, _):
-            d = d.replace(qfrc_applied=self._anchor_qfrc(d.qpos, force))
-            return mjx.step(self.sys, d), None
-
-        data, _ = jax.lax.scan(substep, data, None, length=self.config.n_substeps)
-        return data
+        return self.mechanics.physics_step(data, force)
 
     def follow_anchors(self, arm_qpos: jax.Array, qpos: jax.Array) -> jax.Array:
         """ik_iterations DLS steps of the arms towards the anchors of ``qpos``."""
-        tpos, trot = self.hand_targets(qpos)
-        return jax.lax.fori_loop(
-            0, self.config.ik_iterations, lambda _, q: self.arms.ik_step(q, tpos, trot), arm_qpos
-        )
+        return self.mechanics.follow_anchors(arm_qpos, qpos)
 
     # -- observations, rewards, termination -------------------------------------
 
@@ -344,8 +397,7 @@ class TrayBalance(Env):
         rng, key = jax.random.split(info["rng"])
         kick = jnp.where(jnp.mod(steps, cfg.disturbance_interval) == 0, info["disturbance_scale"], 0.0)
         act = act + kick * jax.random.normal(key, act.shape)
-        data = self.physics_step(ps.data, cfg.action_scale * act)
-        arm_qpos = self.follow_anchors(ps.arm_qpos, data.qpos)
+        data, arm_qpos = self.mechanics.advance(ps.data, ps.arm_qpos, cfg.action_scale * act)
         steps = steps + 1
         new = TrayState(data, arm_qpos, ps.path_params, self._target_local(ps.path_params, steps), steps)
 
