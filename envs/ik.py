@@ -60,7 +60,10 @@ class ArmKinematics:
         self.hand_dofs = _separate_chains(mj_model, self.site_bodies)
         # One trace of the arms' kinematics serves the IK step and the residual (each call after the
         # first reuses it, in tracing, vmap and lowering alike); XLA inlines the call.
-        self._jit_kinematics = jax.jit(lambda qpos: mjx.kinematics(self.model, self._data.replace(qpos=qpos)))
+        def arm_kinematics(qpos):
+            return mjx.kinematics(self.model, self._data.replace(qpos=qpos))
+
+        self._jit_kinematics = jax.jit(arm_kinematics)
 
     @property
     def nq(self) -> int:

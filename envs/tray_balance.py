@@ -66,7 +66,7 @@ def _canonical(q: jax.Array) -> jax.Array:
 class Mechanics:
     """The tray, the ball, the anchors and the arms with their IK: the part of the env that its
     paths, rewards and episode length leave alone. ``mechanics(config)`` builds one per scene in
-    a process, so every env of a config (one over other paths included, as the
+    a process, so every env of a scene (one over other paths included, as the
     evaluation on unseen paths is) steps through one jitted ``advance``: its physics and IK are
     traced once, and batched once per batch size, for every program of the process. XLA
     inlines the call."""
@@ -257,7 +257,7 @@ class TrayBalance(Env):
         qpos = ps.data.qpos
         return qpos[:3] + bmath.quat_to_3x3(qpos[3:7]) @ ps.target
 
-    # -- physics (Mechanics: shared by every env of this config) ----------------
+    # -- physics (Mechanics: shared by every env of this scene) -----------------
 
     def _anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
         """Generalized force of world-frame forces (4, 3) at the anchors."""

@@ -419,6 +419,33 @@ def test_an_env_over_several_paths_starts_each_episode_as_that_paths_own_env_wou
         several.reset(keys[0], family=2)
 
 
+def _jitted_calls(jaxpr, name):
+    """The jaxprs of the jitted calls named `name` anywhere inside `jaxpr`."""
+    found = []
+    for eqn in jaxpr.eqns:
+        if eqn.params.get("name") == name:
+            found.append(eqn.params["jaxpr"])
+        for sub in jax.core.jaxprs_in_params(eqn.params):
+            found += _jitted_calls(sub, name)
+    return found
+
+
+def test_envs_of_one_scene_step_through_one_trace_of_the_physics_and_ik(env, start):
+    # the evaluation on unseen paths (another env, over other paths) and another episode length
+    # change nothing of the scene: their steps reuse the training env's trace of physics and IK
+    several = envs.make("tray_balance", trajectory=("square", "ellipse"), episode_length=env.episode_length + 1)
+    assert several.mechanics is env.mechanics
+    assert envs.make("tray_balance", n_substeps=4).mechanics is not env.mechanics, "another scene, its own"
+    action = jax.ShapeDtypeStruct((env.action_size,), jnp.float32)
+    steps = [jax.make_jaxpr(e.step)(jax.eval_shape(e.reset, jax.random.PRNGKey(0)), action).jaxpr
+             for e in (env, several)]
+    (ours,), (theirs,) = (_jitted_calls(j, "_advance") for j in steps)
+    assert ours is theirs
+    # one trace of the arms' kinematics serves the IK step and the IK residual of the metrics
+    kinematics = _jitted_calls(steps[0], "arm_kinematics")
+    assert len(kinematics) == 2 and kinematics[0] is kinematics[1]
+
+
 _LARGE_BATCH_SCAN = """
 import jax, jax.numpy as jnp
 import envs
