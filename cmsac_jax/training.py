@@ -255,17 +255,15 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         k_init, k_updates = jax.random.split(key)
         init_obs = jax.vmap(env.reset)(jax.random.split(k_init, algo.num_init_states)).obs  # (m, A*agent_obs)
 
-        # Every update's batch is drawn and gathered before the scan: the replay buffer does not
-        # change during it, so the numbers are the same as drawing inside, and each update's chain
-        # of dependent kernels no longer starts with the draw and the gather.
-        k_sample, k_update = jax.vmap(jax.random.split, out_axes=1)(jax.random.split(k_updates, train.updates_per_step))
-        batches = jax.vmap(lambda k: sample(replay, k, algo.batch_size))(k_sample)
+        # Each update draws and gathers its own batch inside the scan. Drawing every batch ahead
+        # of the scan (session 12: a shorter chain of dependent kernels, the same numbers) made
+        # the update 0.89x as fast on an H100 (docs/bench/gpu-2026-12-21-s34/).
+        def one(learner, k):
+            k_sample, k_update = jax.random.split(k)
+            return update(learner, sample(replay, k_sample, algo.batch_size), init_obs, k_update, hp)
 
-        def one(learner, xs):
-            batch, k = xs
-            return update(learner, batch, init_obs, k, hp)
-
-        learner, metrics = jax.lax.scan(one, learner, (batches, k_update), unroll=train.update_unroll)
+        learner, metrics = jax.lax.scan(one, learner, jax.random.split(k_updates, train.updates_per_step),
+                                        unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
     def iteration(state: TrainState, _):
