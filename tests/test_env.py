@@ -430,7 +430,7 @@ def _jitted_calls(jaxpr, name):
     return found
 
 
-def test_envs_of_one_scene_step_through_one_trace_of_the_physics_and_ik(env, start):
+def test_envs_of_one_scene_step_through_one_trace_of_the_physics_and_ik(env):
     # the evaluation on unseen paths (another env, over other paths) and another episode length
     # change nothing of the scene: their steps reuse the training env's trace of physics and IK
     several = envs.make("tray_balance", trajectory=("square", "ellipse"), episode_length=env.episode_length + 1)
