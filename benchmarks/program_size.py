@@ -1,7 +1,8 @@
 r"""How big XLA makes one gradient update: matrix products and fusions (kernels, on a GPU) in the
 compiled program of one iteration's updates (G = 4), in all and inside the update scan's loop
-body (what every update runs), per variant of the learner. A proxy that needs no timing: on a
-GPU the update is bound by its number of small kernels, not by arithmetic.
+body (what every update runs), per variant of the learner. A description of the program that
+needs no timing, not a predictor of its time: on an H100 a change that took the chain from 38
+to 33 made the update 0.89x as fast (docs/performance.md, session 34).
 
 Each --variant is NAME or NAME:key=value,key=value (config keys with --set syntax).
 
@@ -65,8 +66,7 @@ def kernel_chain(lines: list[str]) -> tuple[int, int, list[str]]:
     """One computation's instruction lines -> its kernels (every op but those in _FREE counts
     one; a nested loop, conditional or call counts one), the length of its longest chain of
     kernels that each wait for the one before, and one such chain's op names, first to last
-    (where several chains are as long, the first found). With CUDA graphs whose independent
-    kernels may run at once, the chain rather than the kernel count bounds an update's time."""
+    (where several chains are as long, the first found)."""
     depth, pred, ops = {}, {}, {}
     for line in lines:
         m = re.match(r"\s*(?:ROOT )?%([\w.\-]+) = .*? ([a-z][a-z0-9\-]*)\((.*?)\)(?:, |$)", line)
