@@ -425,7 +425,7 @@ def _jitted_calls(jaxpr, name):
     for eqn in jaxpr.eqns:
         if eqn.params.get("name") == name:
             found.append(eqn.params["jaxpr"])
-        for sub in jax.core.jaxprs_in_params(eqn.params):
+        for sub in jax.extend.core.jaxprs_in_params(eqn.params):
             found += _jitted_calls(sub, name)
     return found
 
