@@ -79,6 +79,14 @@ class Mechanics:
         self.arms = ik.ArmKinematics(self.arms_model, scene.grip_site_names(), ik_damping)
         self.anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
         self.anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
+        # the arms' joint angles holding the anchors of the tray at rest at its start height
+        start_anchors = np.asarray(self.anchor_local) + np.asarray(jnp.array([0.0, 0.0, p.start_height], jnp.float32))
+        self.arm_qpos0 = jnp.asarray(
+            ik.solve_ik_numpy(
+                self.arms_model, scene.grip_site_names(), start_anchors, np.asarray(self.anchor_rot), ik_damping
+            ),
+            jnp.float32,
+        )
         self.advance = jax.jit(self._advance)
 
     def anchors(self, qpos: jax.Array) -> jax.Array:
@@ -162,7 +170,6 @@ class TrayBalance(Env):
         self.scene_params = cfg.scene_params()
         self.mechanics = mech = mechanics(cfg)
         self.mj_model, self.sys, self.arms = mech.mj_model, mech.sys, mech.arms
-        self._anchor_local, self._anchor_rot = mech.anchor_local, mech.anchor_rot
         h, t = cfg.tray_half, cfg.tray_half_thickness
         self._tray_corners = jnp.asarray(
             [[sx * h, sy * h, sz * t] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], jnp.float32
@@ -173,17 +180,7 @@ class TrayBalance(Env):
 
         self._qpos0 = jnp.asarray(self.mj_model.qpos0, jnp.float32)
         self._data0 = mjx.make_data(self.sys).replace(qpos=self._qpos0)
-        start_anchors = np.asarray(self._anchor_local) + np.asarray(self._start_pos)
-        self._arm_qpos0 = jnp.asarray(
-            ik.solve_ik_numpy(
-                mech.arms_model,
-                scene.grip_site_names(),
-                start_anchors,
-                np.asarray(self._anchor_rot),
-                cfg.ik_damping,
-            ),
-            jnp.float32,
-        )
+        self._arm_qpos0 = mech.arm_qpos0
         # one small compiled program: run op by op, the path's ops compile one by one (~0.9 s on a CPU)
         def path_and_target():
             params = self._path_params(jax.random.PRNGKey(0), 0)
@@ -258,10 +255,6 @@ class TrayBalance(Env):
         return qpos[:3] + bmath.quat_to_3x3(qpos[3:7]) @ ps.target
 
     # -- physics (Mechanics: shared by every env of this scene) -----------------
-
-    def _anchor_qfrc(self, qpos: jax.Array, force: jax.Array) -> jax.Array:
-        """Generalized force of world-frame forces (4, 3) at the anchors."""
-        return self.mechanics.anchor_qfrc(qpos, force)
 
     def physics_step(self, data: mjx.Data, force: jax.Array) -> mjx.Data:
         """One control step: n_substeps of mjx.step with the anchor forces

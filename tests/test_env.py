@@ -277,7 +277,7 @@ def test_forces_act_at_anchor_points(env, start):
     d = jax.jit(lambda d: mjx.com_pos(env.sys, mjx.kinematics(env.sys, d)))(d)
     anchors = env.anchors(d.qpos)
     expected = sum(mjx.apply_ft(env.sys, d, force[i], jnp.zeros(3), anchors[i], 1) for i in range(4))
-    np.testing.assert_allclose(env._anchor_qfrc(d.qpos, force), expected, rtol=1e-4, atol=1e-3)
+    np.testing.assert_allclose(env.mechanics.anchor_qfrc(d.qpos, force), expected, rtol=1e-4, atol=1e-3)
     assert abs(float(expected[4])) > 1.0  # off-centre forces make torque
 
 
