@@ -689,4 +689,14 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    if code == 130:
+        # Ctrl-C. One that lands while XLA compiles the evaluation program stops the compile
+        # mid-way, and Python's teardown afterwards crashed at times: a segfault (exit 139) in 2
+        # of 8 stops on a 2-core CPU through sys.exit, 0 of 8 this way
+        # (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh). Nothing is left to write or close here:
+        # the incomplete folder is removed and the message printed.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
