@@ -80,7 +80,7 @@ class Mechanics:
         self.anchor_local = jnp.asarray(scene.anchor_local(p), jnp.float32)
         self.anchor_rot = jnp.asarray(scene.anchor_local_rot(p), jnp.float32)
         # the arms' joint angles holding the anchors of the tray at rest at its start height
-        start_anchors = np.asarray(self.anchor_local) + np.asarray(jnp.array([0.0, 0.0, p.start_height], jnp.float32))
+        start_anchors = np.asarray(self.anchor_local) + np.array([0.0, 0.0, p.start_height], np.float32)
         self.arm_qpos0 = jnp.asarray(
             ik.solve_ik_numpy(
                 self.arms_model, scene.grip_site_names(), start_anchors, np.asarray(self.anchor_rot), ik_damping
@@ -180,14 +180,14 @@ class TrayBalance(Env):
 
         self._qpos0 = jnp.asarray(self.mj_model.qpos0, jnp.float32)
         self._data0 = mjx.make_data(self.sys).replace(qpos=self._qpos0)
-        self._arm_qpos0 = mech.arm_qpos0
         # one small compiled program: run op by op, the path's ops compile one by one (~0.9 s on a CPU)
         def path_and_target():
             params = self._path_params(jax.random.PRNGKey(0), 0)
             return params, self._target_local(params, 0.0)
 
         params0, target0 = jax.jit(path_and_target)()
-        self._fallback = TrayState(self._data0, self._arm_qpos0, params0, target0, jnp.zeros((), jnp.float32))
+        self._fallback = TrayState(self._data0, self.mechanics.arm_qpos0, params0, target0,
+                                   jnp.zeros((), jnp.float32))
         # its shape only: traced, not run (running it compiles each of its ops, about a second on a CPU)
         self._agent_obs_size = int(jax.eval_shape(self._agent_obs, self._fallback).shape[-1])
         # One trace of a step per state structure serves every program of this env: the training
@@ -365,7 +365,7 @@ class TrayBalance(Env):
         data = self._data0.replace(qpos=qpos)
         params = self._path_params(k_path, family)
         zero = jnp.zeros((), jnp.float32)
-        ps = TrayState(data, self._arm_qpos0, params, self._target_local(params, 0.0), zero)
+        ps = TrayState(data, self.mechanics.arm_qpos0, params, self._target_local(params, 0.0), zero)
         info = dict(
             steps=zero,
             truncation=zero,
