@@ -111,6 +111,18 @@ def trainer_factory(cfg):
     return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
 
 
+def stopped_note(out: str | None) -> str:
+    """What a Ctrl-C leaves: the --resume command, and whether it goes on from a checkpoint."""
+    if out is None or not os.path.isfile(os.path.join(out, "config.yaml")):
+        return "stopped (Ctrl-C) before the run folder was written"
+    # a sweep of several programs (an algo.name axis) keeps each program's checkpoints in program-*/
+    dirs = [out] + [os.path.join(out, d) for d in sorted(os.listdir(out)) if d.startswith("program-")]
+    ckpts = [os.path.join(d, "checkpoints") for d in dirs]
+    saved = any(os.path.isdir(c) and any(name.isdigit() for name in os.listdir(c)) for c in ckpts)
+    return (f"stopped (Ctrl-C); python train.py --out {out} --resume goes on from "
+            f"{'its latest checkpoint' if saved else 'the start (no checkpoint was saved yet)'}")
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     from cmsac_jax import gpu_graphs
@@ -164,13 +176,7 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # the runner has closed its checkpointers, each save in flight finished or dropped
-        if out is not None and os.path.isfile(os.path.join(out, "config.yaml")):
-            ckpts = os.path.join(out, "checkpoints")
-            saved = os.path.isdir(ckpts) and any(name.isdigit() for name in os.listdir(ckpts))
-            print(f"\nstopped (Ctrl-C); python train.py --out {out} --resume goes on from "
-                  f"{'its latest checkpoint' if saved else 'the start (no checkpoint was saved yet)'}", file=sys.stderr)
-        else:
-            print("\nstopped (Ctrl-C) before the run folder was written", file=sys.stderr)
+        print("\n" + stopped_note(out), file=sys.stderr)
         return 130
     final = result.summary.get("final", {})
     paths = [f"eval/{t}/target_reward" for t in cfg.train.eval_trajectories]

@@ -71,8 +71,8 @@ class AlgoConfig:
     # "per_critic": every critic reads its own copy of its input, and the actor step runs every
     # phase's critics and keeps the selected phase's values (more arithmetic, but on a GPU XLA
     # fuses each layer's bias and relu into its product and needs no gather or transposes: a
-    # shorter chain of dependent kernels in every update, which we take to bound an update there;
-    # not yet timed on a GPU);
+    # shorter chain of dependent kernels in every update, as XLA compiles it for an H100; on an
+    # H100 both forms ran the update at the same speed, session 34);
     # "shared": the critics that see one input read one copy of it, and the actor step gathers
     # each agent's selected-phase critics (the fewest operations: faster on a CPU with the paper's
     # networks). docs/performance.md, session 12.

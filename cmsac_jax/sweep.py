@@ -22,10 +22,11 @@ import jax
 import numpy as np
 
 from cmsac_jax import config as config_lib
-from cmsac_jax import sweep_grid
+from cmsac_jax import parallel, sweep_grid
 from cmsac_jax.config import ConfigError
 from cmsac_jax.runner import RunResult, abstract_state, train_runs
 from cmsac_jax.sweep_grid import grid
+from cmsac_jax.training import check_backend
 
 # --------------------------------------------------------------------------- memory planning
 
@@ -105,6 +106,9 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
     groups = sweep_grid.programs(cfg, points)
     several = len(groups) > 1
+    for _, idx, base in groups:  # each program's backend and device layout, refused before the folder is made
+        check_backend(base)
+        parallel.mesh_shape(base.train, jax.device_count(), len(idx))
     prepare_run_dir(out, resume)
     if resume:  # before the sweep's own config.yaml is written again
         check_resume_config(out, sweep_grid.root_config(cfg, groups))

@@ -122,6 +122,22 @@ def test_every_program_of_a_sweep_is_weighed_before_any_trains_or_is_written(tmp
     assert not out.exists()
 
 
+@pytest.mark.parametrize("override, message", [
+    ("algo.matmul_precision=bfloat16", "algo.matmul_precision: 'bfloat16' needs a GPU"),
+    ("train.devices=2", "train.devices: 2 asked for but only 1 device"),
+])
+def test_a_sweep_of_several_programs_refuses_its_backend_and_devices_before_its_folder(tmp_path, override, message):
+    """With an algo.name axis the sweep writes its own config.yaml before the first program trains:
+    a setting the machine cannot run is refused before that, so the same command with the fix runs."""
+    if jax.default_backend() != "cpu" or jax.device_count() != 1:
+        pytest.skip("the refusals are those of a machine with one CPU device")
+    cfg = config_lib.load(None, TINY + ["sweep.algo.name=[cmsac,msac]", "sweep.seed=[0,1]", override])
+    out = tmp_path / "algos"
+    with pytest.raises(ConfigError, match=message):
+        train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
+    assert not out.exists()
+
+
 def test_over_seeds_groups_runs_that_differ_only_in_their_seed():
     rows = [("cmsac", 0.1, 0, 0.9), ("cmsac", 0.1, 1, 0.7), ("msac", 0.1, 0, 0.5), ("msac", 0.1, 1, 0.6),
             ("cmsac", 0.2, 0, 0.95), ("cmsac", 0.2, 1, None)]

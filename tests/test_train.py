@@ -275,6 +275,20 @@ def test_a_ctrl_c_inside_a_save_is_held_until_the_save_has_started():
         signal.signal(signal.SIGINT, outer)
 
 
+def test_a_ctrl_c_names_the_resume_and_finds_a_sweeps_program_checkpoints(tmp_path):
+    import train
+
+    out = tmp_path / "sweep"
+    assert train.stopped_note(str(out)) == "stopped (Ctrl-C) before the run folder was written"
+    (out / "program-cmsac" / "checkpoints").mkdir(parents=True)
+    (out / "config.yaml").write_text("")
+    start = train.stopped_note(str(out))
+    assert f"python train.py --out {out} --resume" in start and "the start (no checkpoint was saved yet)" in start
+    # a sweep with an algo.name axis saves each program's state under program-<algo>/checkpoints
+    (out / "program-cmsac" / "checkpoints" / "400").mkdir()
+    assert train.stopped_note(str(out)).endswith("goes on from its latest checkpoint")
+
+
 def test_orbax_tracebacks_of_a_ctrl_c_are_not_logged():
     import logging
     import sys
