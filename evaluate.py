@@ -420,7 +420,19 @@ def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[
     return lines
 
 
+def run_groups(result: dict) -> dict[str, str]:
+    """{run: its over-seeds group's label} (a run of no group stands for itself); empty when no
+    two runs share a group, i.e. when there is nothing to pool."""
+    group_of = {name: name for name in result["runs"]}
+    group_of |= {run: _group_label(g) for g in result.get("over_seeds", []) for run in g["runs"]}
+    return group_of if len(set(group_of.values())) < len(group_of) else {}
+
+
 def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, ...] = ()) -> list[str]:
+    """The on-target histograms, the robustness curves and the learning curves of every run,
+    and the over-seeds summary of every sweep. Runs of one over-seeds group (a sweep's setting
+    over its seeds) are drawn as that group: its episodes pooled in one histogram, its runs in
+    one colour, one legend entry each."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -430,15 +442,20 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     files = []
     runs = result["runs"]
+    group_of = run_groups(result)
+    members = {}  # legend name -> its runs: each run alone, or each group's runs together
+    for name in runs:
+        members.setdefault(group_of.get(name, name), []).append(name)
     trajs = list(next(iter(runs.values()))["trajectories"])
     fig, axes = plt.subplots(1, len(trajs), figsize=(4 * len(trajs), 3.2), squeeze=False)
     bins = np.linspace(0, 1, 21)
     for ax, t in zip(axes[0], trajs):
-        for name, r in runs.items():
-            ax.hist(r["trajectories"][t]["on_target_ratio"], bins=bins, alpha=0.55, label=name)
+        for label, names in members.items():
+            ratios = np.concatenate([runs[n]["trajectories"][t]["on_target_ratio"] for n in names])
+            ax.hist(ratios, bins=bins, alpha=0.55, label=label if len(names) == 1 else f"{label} ({len(names)} runs)")
         ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
         ax.set_xlabel("on-target ratio")
-        ax.set_ylabel("episodes")
+        ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes (a group's runs pooled)")
         ax.legend(fontsize=7)
     fig.tight_layout()
     files.append(os.path.join(out, "on_target_hist.png"))
@@ -447,19 +464,28 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     if any(r["robustness"] for r in runs.values()):
         fig, ax = plt.subplots(figsize=(5, 3.4))
-        for name, r in runs.items():
-            m = np.array([e["magnitude"] for e in r["robustness"]])
-            mu = np.array([e["target_reward_mean"] for e in r["robustness"]])
-            sd = np.array([e["target_reward_std"] for e in r["robustness"]])
-            ax.plot(m, mu, marker="o", label=f"{name} ({r['trained_on']})")
-            ax.fill_between(m, mu - sd, mu + sd, alpha=0.2)
+        for i, (label, names) in enumerate(members.items()):
+            for j, name in enumerate(names):
+                r = runs[name]
+                m = np.array([e["magnitude"] for e in r["robustness"]])
+                mu = np.array([e["target_reward_mean"] for e in r["robustness"]])
+                sd = np.array([e["target_reward_std"] for e in r["robustness"]])
+                if len(names) == 1:  # a run alone: its mean and its band of one std over episodes
+                    ax.plot(m, mu, marker="o", color=f"C{i % 10}", label=f"{name} ({r['trained_on']})")
+                    ax.fill_between(m, mu - sd, mu + sd, color=f"C{i % 10}", alpha=0.2)
+                else:  # a group's runs: one thin line each, in the group's colour (over_seeds.png has its mean)
+                    ax.plot(m, mu, marker="o", ms=3, lw=0.9, alpha=0.75, color=f"C{i % 10}",
+                            label=f"{label} ({len(names)} runs, {r['trained_on']})" if j == 0 else "_nolegend_")
         ax.set_xlabel("disturbance magnitude (N, std of the anchor force)")
         ax.set_ylabel("normalized target reward")
         ax.set_title("robustness", fontsize=9)
-        ax.legend(fontsize=7)
+        if len(ax.get_legend_handles_labels()[0]) > 4:  # beside the axes, where it hides no curve
+            ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+        else:
+            ax.legend(fontsize=7)
         fig.tight_layout()
         files.append(os.path.join(out, "robustness.png"))
-        fig.savefig(files[-1], dpi=110)
+        fig.savefig(files[-1], dpi=110, bbox_inches="tight")
         plt.close(fig)
 
     if result.get("over_seeds"):
@@ -469,7 +495,8 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     if any(metrics.values()):
         files.append(os.path.join(out, "learning_curves.png"))
         plot_learning_curves(metrics, files[-1], phase_names,
-                             trained_on={name: r["trained_on"] for name, r in result["runs"].items()})
+                             trained_on={name: r["trained_on"] for name, r in result["runs"].items()},
+                             groups=group_of or None)
     return files
 
 

@@ -448,14 +448,18 @@ def run_summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
 
 
 def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names: Sequence[str] = (),
-                         trained_on: Mapping[str, str] | None = None) -> None:
+                         trained_on: Mapping[str, str] | None = None, groups: Mapping[str, str] | None = None) -> None:
     """Eval returns per phase, constraint estimates against thresholds, and phase fractions.
 
     The last two panels show only runs with constraint phases (C-MSAC: a run whose metrics have
     thresholds); an MSAC run's single critic set is no phase of the task. phase_names label the
     phases by index (phase 0 (lift)). Runs evaluated on variants of their env as well
     (eval/<variant>/..., train.eval_trajectories) get a fourth panel: the last phase's return
-    on each variant, against the env trained on (dashed; trained_on names each run's path)."""
+    on each variant, against the env trained on (dashed; trained_on names each run's path).
+
+    groups: {run: group}, e.g. a sweep's setting over its seeds. When some runs share a group,
+    each group gets one colour and its runs thin lines, the phases (or paths) told apart by line
+    style, with one legend entry per group and phase: a sweep of many runs stays readable."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -467,10 +471,26 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         ("phase_fraction/phase", "fraction of updates per phase"),
     ]
 
-    def label(run: str, phase: str) -> str:
+    def phase_text(phase: str) -> tuple[str, int]:
         i = int(re.search(r"[0-9]+$", phase).group())  # return_phase1, phase1 -> 1
-        text = f"phase {i} ({phase_names[i]})" if i < len(phase_names) else f"phase {i}"
-        return f"{run}: {text}" if len(runs) > 1 else text
+        return (f"phase {i} ({phase_names[i]})" if i < len(phase_names) else f"phase {i}"), i
+
+    group_of = {name: (groups or {}).get(name, name) for name in runs}
+    grouped = len(set(group_of.values())) < len(runs)
+    colors = {g: f"C{i % 10}" for i, g in enumerate(dict.fromkeys(group_of.values()))}
+    labelled = set()
+
+    def draw(ax, name: str, x, y, what: str, style: str):
+        """One run's line: its own colour and label, or (grouped) its group's colour, thin, and
+        the group's label on the first of its lines for `what` only."""
+        if not grouped:
+            return ax.plot(x, y, ls=style, label=f"{name}: {what}" if len(runs) > 1 else what)[0]
+        key = (id(ax), group_of[name], what)
+        label = "_nolegend_" if key in labelled else f"{group_of[name]}: {what}"
+        labelled.add(key)
+        return ax.plot(x, y, ls=style, color=colors[group_of[name]], lw=0.9, alpha=0.75, label=label)[0]
+
+    styles = ("-", "--", ":", "-.")
 
     # evaluation variants besides the training env (train.eval_trajectories: eval/<path>/...): the
     # last phase's return on each, the training env's own first (dashed)
@@ -494,10 +514,12 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 path_name = (trained_on or {}).get(name)
                 own = f"{path_name} (trained on)" if path_name else "trained on"
                 lines = [(own, f"eval/return_phase{last}", "--")] * bool(found)
-                for what, k, ls in lines + [(v, f"eval/{v}/return_phase{last}", "-") for v in found]:
+                others = [(v, f"eval/{v}/return_phase{last}", ("-", ":", "-.")[j % 3] if grouped else "-")
+                          for j, v in enumerate(found)]
+                for what, k, ls in lines + others:
                     pts = points(rows, k)
                     if pts:
-                        ax.plot(*zip(*pts), ls=ls, label=f"{name}: {what}" if len(runs) > 1 else what)
+                        draw(ax, name, *zip(*pts), what, ls)
                 continue
             if not prefix.startswith("eval/") and not any(k.startswith("threshold/") for r in rows for k in r):
                 continue  # MSAC: no constraint phases to estimate or select
@@ -507,11 +529,12 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                     continue
                 x, y = zip(*pts)
                 phase = k.split("/")[-1]
-                (line,) = ax.plot(x, y, label=label(name, phase))
+                what, i = phase_text(phase)
+                line = draw(ax, name, x, y, what, styles[i % len(styles)] if grouped else "-")
                 if prefix == "J/phase":
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
-                        ax.axhline(thr[-1], ls="--", color=line.get_color(), lw=0.8)
+                        ax.axhline(thr[-1], ls="--", color="0.4" if grouped else line.get_color(), lw=0.8)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("env steps")
         handles = ax.get_legend_handles_labels()[0]

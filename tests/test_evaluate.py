@@ -343,3 +343,38 @@ def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, mon
                          trained_on={"a": "ellipse", "b": "circle"})
     legend = [t.get_text() for t in figures[0].axes[-1].get_legend().get_texts()]
     assert legend == ["a: ellipse (trained on)", "a: square", "b: circle (trained on)", "b: square"]
+
+
+def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    from cmsac_jax.runner import plot_learning_curves
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    entry = lambda ratio, reward: {"trajectories": {"ellipse": {"on_target_ratio": [ratio, ratio]}}, "trained_on": "ellipse",
+                                   "robustness": [{"magnitude": 0.0, "target_reward_mean": reward, "target_reward_std": 0.1}]}
+    runs = {"alone": entry(0.9, 0.9), "seeds/run-000": entry(0.2, 0.5), "seeds/run-001": entry(0.4, 0.7)}
+    group = {"sweep": "seeds", "settings": {}, "seeds": [0, 1], "runs": ["seeds/run-000", "seeds/run-001"],
+             "mean": {"ellipse/target_reward": 0.6, "disturbance 0.0/target_reward": 0.6},
+             "std": {"ellipse/target_reward": 0.14, "disturbance 0.0/target_reward": 0.14}}
+    result = {"runs": runs, "over_seeds": [group]}
+    assert evaluate.run_groups(result) == {"alone": "alone", "seeds/run-000": "seeds", "seeds/run-001": "seeds"}
+    assert evaluate.run_groups({"runs": runs}) == {}, "no two runs share a group: each is drawn as itself"
+    evaluate.plot_results(result, {}, str(tmp_path))
+    hist, robustness = figures[0].axes[0], figures[1].axes[0]
+    assert [t.get_text() for t in hist.get_legend().get_texts()] == ["alone", "seeds (2 runs)"]
+    pooled = sorted(p.get_height() for p in hist.patches[20:] if p.get_height())  # the group's bars, after the lone run's 20
+    assert pooled == [2, 2], "both runs' episodes in one histogram"
+    assert [t.get_text() for t in robustness.get_legend().get_texts()] == ["alone (ellipse)", "seeds (2 runs, ellipse)"]
+    assert len(robustness.lines) == 3 and robustness.lines[1].get_color() == robustness.lines[2].get_color()
+
+    # the learning curves: one colour and one legend entry per group and phase, a line per run
+    rows = lambda k: [{"env_steps": s, "eval/return_phase0": k * s, "eval/return_phase1": k * s / 2,
+                       "eval/env_steps": s} for s in (1, 2)]
+    plot_learning_curves({n: rows(i + 1) for i, n in enumerate(runs)}, str(tmp_path / "c.png"), ("lift", "target"),
+                         groups=evaluate.run_groups(result))
+    panel = figures[-1].axes[0]
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == [
+        "alone: phase 0 (lift)", "alone: phase 1 (target)", "seeds: phase 0 (lift)", "seeds: phase 1 (target)"]
+    assert len(panel.lines) == 6 and len({line.get_color() for line in panel.lines}) == 2
