@@ -149,23 +149,41 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     seed_axis = find_seed_axis(summary["axes"])
     if seed_axis is not None and len(summary["axes"][seed_axis]) > 1:
         summary["over_seeds"] = over_seeds(entries, seed_axis, [a for a in summary["axes"] if a != seed_axis], key)
-    _write_if_changed(os.path.join(out, "sweep.json"), json.dumps(summary, indent=2))
+    changed = _write_if_changed(os.path.join(out, "sweep.json"), json.dumps(summary, indent=2))
     _write_if_changed(os.path.join(out, "sweep.md"), sweep_markdown(summary))
+    curves = os.path.join(out, "learning_curves.png")
+    if plot and (changed or not os.path.isfile(curves)):  # a resume with nothing to do draws nothing again
+        plot_sweep(summary, runs, curves, tuple(getattr(env, "phase_names", ())))
     return RunResult(out=out, runs=runs, summary={"final": entries[0]["final"], "sweep": summary},
                      state=None if several else result.state)
 
 
-def _write_if_changed(path: str, text: str) -> None:
-    """Writes `text` to `path` unless the file holds it already: a resume with nothing to do
-    rewrites no file."""
+def _write_if_changed(path: str, text: str) -> bool:
+    """Writes `text` to `path` unless the file holds it already (a resume with nothing to do
+    rewrites no file); whether it wrote."""
     try:
         with open(path) as f:
             if f.read() == text:
-                return
+                return False
     except OSError:
         pass
     with open(path, "w") as f:
         f.write(text)
+    return True
+
+
+def plot_sweep(summary: dict, runs: list, path: str, phase_names: tuple[str, ...] = ()) -> None:
+    """Every run's learning curves in one figure; a sweep over seeds draws each group of runs
+    that differ only in their seed as one colour and one legend entry ("algo.name=msac (4 seeds)")."""
+    from cmsac_jax.runner import plot_learning_curves
+
+    names = [os.path.basename(r.out) for r in runs]
+    groups = {}
+    for g in summary.get("over_seeds", []):
+        label = ", ".join(f"{a}={json.dumps(v) if isinstance(v, list) else v}" for a, v in g["settings"].items())
+        groups |= {run: f"{label} ({len(g['seeds'])} seeds)" if label else f"{len(g['seeds'])} seeds" for run in g["runs"]}
+    plot_learning_curves({n: r.rows for n, r in zip(names, runs)}, path, phase_names,
+                         trained_on={n: r.cfg.env.trajectory for n, r in zip(names, runs)}, groups=groups or None)
 
 
 def find_seed_axis(axes: Mapping[str, Any]) -> str | None:

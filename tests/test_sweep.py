@@ -75,10 +75,10 @@ def test_sweep_writes_one_run_folder_and_entry_per_run(sweep_result):
 def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     cfg = config_lib.load(None, TINY + ["sweep.algo.name=[cmsac,msac]", "sweep.seed=[0,1]"])
     out = tmp_path / "algos"
-    result = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False,
-                         plot=False)
+    result = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False)
     summary = json.loads((out / "sweep.json").read_text())
     assert summary["num_runs"] == 4 and summary["programs"] == 2
+    assert (out / "learning_curves.png").stat().st_size > 10_000, "every run's curves in one figure"
     assert sorted((e["settings"]["algo.name"], e["settings"]["seed"]) for e in summary["runs"]) == [
         ("cmsac", 0), ("cmsac", 1), ("msac", 0), ("msac", 1)]
     assert (out / "program-cmsac" / "checkpoints").is_dir() and (out / "program-msac" / "checkpoints").is_dir()
@@ -97,9 +97,30 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     files = {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in sorted(out.rglob("*"))
              if p.is_file() and "checkpoints" not in p.parts}
     again = config_lib.load(None, TINY + ["sweep.algo.name=[cmsac,msac]", "sweep.seed=[0,1]", "train.eval_episodes=2"])
-    train_sweep(again, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True, progress=False,
-                plot=False)
+    train_sweep(again, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True, progress=False)
     assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in files} == files, "a file was written again"
+
+
+def test_a_sweeps_figure_draws_each_group_over_seeds_as_one(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    from cmsac_jax.runner import Run
+    from cmsac_jax.sweep import plot_sweep
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    cfg = config_lib.load(None, TINY)
+    rows = lambda k: [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": k * s} for s in (1, 2)]
+    runs = [Run(str(tmp_path / f"run-00{i}"), cfg, rows(i + 1)) for i in range(4)]
+    summary = {"over_seeds": [{"settings": {"algo.tau": 0.01}, "seeds": [0, 1], "runs": ["run-000", "run-001"]},
+                              {"settings": {"algo.tau": 0.02}, "seeds": [0, 1], "runs": ["run-002", "run-003"]}]}
+    plot_sweep(summary, runs, str(tmp_path / "c.png"), ("lift",))
+    panel = figures[0].axes[0]
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == [
+        "algo.tau=0.01 (2 seeds): phase 0 (lift)", "algo.tau=0.02 (2 seeds): phase 0 (lift)"]
+    assert len(panel.lines) == 4
+    plot_sweep({}, runs[:2], str(tmp_path / "d.png"))  # no seed axis: each run as itself
+    assert [t.get_text() for t in figures[1].axes[0].get_legend().get_texts()] == ["run-000: phase 0", "run-001: phase 0"]
 
 
 def test_every_program_of_a_sweep_is_weighed_before_any_trains_or_is_written(tmp_path, monkeypatch):
