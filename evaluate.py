@@ -178,6 +178,8 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     for sweep in sweeps:
         for member in sweep["runs"]:
             member["run"] = runs[member.pop("index")][0]
+        # named as its runs are (a/seeds and b/seeds for two sweeps of one folder name)
+        sweep["sweep"] = sweep["runs"][0]["run"].rsplit("/run-", 1)[0] if sweep["runs"] else sweep["sweep"]
     return runs, sweeps
 
 
@@ -396,7 +398,10 @@ def write_markdown(result: dict, path: str) -> None:
 
 
 def _group_label(group: dict) -> str:
-    return group["sweep"] + "".join(f", {k}={v}" for k, v in group["settings"].items())
+    from cmsac_jax.sweep import settings_text
+
+    text = settings_text(group["settings"])
+    return group["sweep"] + (f", {text}" if text else "")
 
 
 def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[float]) -> list[str]:
@@ -424,7 +429,9 @@ def run_groups(result: dict) -> dict[str, str]:
     """{run: its over-seeds group's label} (a run of no group stands for itself); empty when no
     two runs share a group, i.e. when there is nothing to pool."""
     group_of = {name: name for name in result["runs"]}
-    group_of |= {run: _group_label(g) for g in result.get("over_seeds", []) for run in g["runs"]}
+    grouped = {run: _group_label(g) for g in result.get("over_seeds", []) for run in g["runs"]}
+    alone = set(group_of) - set(grouped)
+    group_of |= {run: f"{label} (over seeds)" if label in alone else label for run, label in grouped.items()}
     return group_of if len(set(group_of.values())) < len(group_of) else {}
 
 
@@ -450,12 +457,13 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     fig, axes = plt.subplots(1, len(trajs), figsize=(4 * len(trajs), 3.2), squeeze=False)
     bins = np.linspace(0, 1, 21)
     for ax, t in zip(axes[0], trajs):
-        for label, names in members.items():
+        for label, names in members.items():  # a group's episodes pooled, counted per run
             ratios = np.concatenate([runs[n]["trajectories"][t]["on_target_ratio"] for n in names])
-            ax.hist(ratios, bins=bins, alpha=0.55, label=label if len(names) == 1 else f"{label} ({len(names)} runs)")
+            ax.hist(ratios, bins=bins, weights=np.full(len(ratios), 1 / len(names)), alpha=0.55,
+                    label=label if len(names) == 1 else f"{label} ({len(names)} runs)")
         ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
         ax.set_xlabel("on-target ratio")
-        ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes (a group's runs pooled)")
+        ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes per run (a group's pooled)")
         ax.legend(fontsize=7)
     fig.tight_layout()
     files.append(os.path.join(out, "on_target_hist.png"))

@@ -366,17 +366,21 @@ def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence
     with open(os.path.join(r.out, "summary.json"), "w") as f:
         json.dump(s, f, indent=2)
     if plot:
-        name = os.path.basename(r.out.rstrip("/"))
-        plot_learning_curves({name: r.rows}, os.path.join(r.out, "learning_curve.png"), phases,
-                             trained_on={name: r.cfg.env.trajectory})
+        _plot_run(r, phases)
     return s
+
+
+def _plot_run(r: Run, phases: Sequence[str] = ()) -> None:
+    name = os.path.basename(r.out.rstrip("/"))
+    plot_learning_curves({name: r.rows}, os.path.join(r.out, "learning_curve.png"), phases,
+                         trained_on={name: r.cfg.env.trajectory})
 
 
 def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,
                      plot: bool, phases: Sequence[str] = ()) -> RunResult:
     """A resume of a run whose latest checkpoint is at or past train.total_env_steps: nothing is
-    compiled and no file is rewritten. Only a summary.json that a kill after the last save left
-    unwritten is written now (its compile_s is then unknown)."""
+    compiled and no file is rewritten. Only a summary.json (its compile_s then unknown) or a
+    learning curve that a kill after the last save left unwritten is written now."""
     print(f"{out} has already trained to env step {step} (train.total_env_steps={cfg.train.total_env_steps}); "
           f"nothing to do: raise train.total_env_steps (--set train.total_env_steps=N) to train on", file=sys.stderr)
     summaries = []
@@ -385,6 +389,8 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: 
         if os.path.isfile(path):
             with open(path) as f:
                 summaries.append(json.load(f))
+            if plot and not os.path.isfile(os.path.join(r.out, "learning_curve.png")):
+                _plot_run(r, phases)
         else:
             summaries.append(_write_summary(r, None, plot, phases))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
@@ -534,8 +540,9 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 if prefix == "J/phase":
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
-                        ax.axhline(thr[-1], ls="--", color="0.4" if grouped else line.get_color(), lw=0.8)
-        ax.set_title(title, fontsize=9)
+                        ax.axhline(thr[-1], ls=":" if grouped else "--", color="0.3" if grouped else line.get_color(),
+                                   lw=1.5 if grouped else 0.8)
+        ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if grouped else title, fontsize=9)
         ax.set_xlabel("env steps")
         handles = ax.get_legend_handles_labels()[0]
         if len(handles) > 4:  # several runs: below the panel, where it hides no curve

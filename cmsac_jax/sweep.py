@@ -172,6 +172,11 @@ def _write_if_changed(path: str, text: str) -> bool:
     return True
 
 
+def settings_text(settings: Mapping[str, Any]) -> str:
+    """A grid point's settings as a label: "algo.name=msac, algo.tau=0.01" (lists as JSON)."""
+    return ", ".join(f"{a}={json.dumps(v) if isinstance(v, list) else v}" for a, v in settings.items())
+
+
 def plot_sweep(summary: dict, runs: list, path: str, phase_names: tuple[str, ...] = ()) -> None:
     """Every run's learning curves in one figure; a sweep over seeds draws each group of runs
     that differ only in their seed as one colour and one legend entry ("algo.name=msac (4 seeds)")."""
@@ -180,7 +185,7 @@ def plot_sweep(summary: dict, runs: list, path: str, phase_names: tuple[str, ...
     names = [os.path.basename(r.out) for r in runs]
     groups = {}
     for g in summary.get("over_seeds", []):
-        label = ", ".join(f"{a}={json.dumps(v) if isinstance(v, list) else v}" for a, v in g["settings"].items())
+        label = settings_text(g["settings"])
         groups |= {run: f"{label} ({len(g['seeds'])} seeds)" if label else f"{len(g['seeds'])} seeds" for run in g["runs"]}
     plot_learning_curves({n: r.rows for n, r in zip(names, runs)}, path, phase_names,
                          trained_on={n: r.cfg.env.trajectory for n, r in zip(names, runs)}, groups=groups or None)

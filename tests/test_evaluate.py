@@ -101,13 +101,19 @@ def test_a_sweep_over_seeds_is_summarized_over_its_seeds(evaluated):
     assert "## Over seeds" in (out / "eval.md").read_text()
 
 
-def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated):
+def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated, tmp_path):
     _, out, _ = evaluated
     sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
     runs, sweeps = evaluate.expand_runs([sweep, sweep])
     assert [n for n, _ in runs] == ["0-seeds/run-000", "1-seeds/run-001", "2-seeds/run-000", "3-seeds/run-001"]
     assert [[m["run"] for m in s["runs"]] for s in sweeps] == [[n for n, _ in runs[:2]], [n for n, _ in runs[2:]]]
     assert sweeps[0]["runs"][1]["settings"] == {"seed": 1}
+    # two sweeps of one folder name are named as their runs are, so their groups over seeds stay apart
+    other = tmp_path / "b" / "seeds"
+    shutil.copytree(sweep, other)
+    runs, sweeps = evaluate.expand_runs([sweep, str(other)])
+    assert [s["sweep"] for s in sweeps] == [n.rsplit("/run-", 1)[0] for n, _ in runs[::2]]
+    assert sweeps[1]["sweep"] == "b/seeds" and sweeps[0]["sweep"] != "b/seeds"
     # one of its runs on its own keeps the sweep's name, as in the whole sweep's evaluation
     alone = os.path.join(sweep, "run-001")
     assert [n for n, _ in evaluate.expand_runs([alone])[0]] == ["seeds/run-001"]
@@ -354,18 +360,21 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, mon
     monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
     entry = lambda ratio, reward: {"trajectories": {"ellipse": {"on_target_ratio": [ratio, ratio]}}, "trained_on": "ellipse",
                                    "robustness": [{"magnitude": 0.0, "target_reward_mean": reward, "target_reward_std": 0.1}]}
-    runs = {"alone": entry(0.9, 0.9), "seeds/run-000": entry(0.2, 0.5), "seeds/run-001": entry(0.4, 0.7)}
+    runs = {"alone": entry(0.9, 0.9), "seeds/run-000": entry(0.2, 0.5), "seeds/run-001": entry(0.2, 0.7)}
     group = {"sweep": "seeds", "settings": {}, "seeds": [0, 1], "runs": ["seeds/run-000", "seeds/run-001"],
              "mean": {"ellipse/target_reward": 0.6, "disturbance 0.0/target_reward": 0.6},
              "std": {"ellipse/target_reward": 0.14, "disturbance 0.0/target_reward": 0.14}}
     result = {"runs": runs, "over_seeds": [group]}
     assert evaluate.run_groups(result) == {"alone": "alone", "seeds/run-000": "seeds", "seeds/run-001": "seeds"}
     assert evaluate.run_groups({"runs": runs}) == {}, "no two runs share a group: each is drawn as itself"
+    named_alike = {"runs": {"seeds": runs["alone"], **{k: v for k, v in runs.items() if k != "alone"}}, "over_seeds": [group]}
+    assert evaluate.run_groups(named_alike)["seeds/run-000"] == "seeds (over seeds)", "a run alone keeps its own colour"
     evaluate.plot_results(result, {}, str(tmp_path))
     hist, robustness = figures[0].axes[0], figures[1].axes[0]
     assert [t.get_text() for t in hist.get_legend().get_texts()] == ["alone", "seeds (2 runs)"]
-    pooled = sorted(p.get_height() for p in hist.patches[20:] if p.get_height())  # the group's bars, after the lone run's 20
-    assert pooled == [2, 2], "both runs' episodes in one histogram"
+    assert len(hist.patches) == 2 * 20, "two histograms of 20 bins: the run alone's and the group's"
+    pooled = [p.get_height() for p in hist.patches[20:] if p.get_height()]
+    assert pooled == [2.0], "both runs' four episodes in one bar, counted per run"
     assert [t.get_text() for t in robustness.get_legend().get_texts()] == ["alone (ellipse)", "seeds (2 runs, ellipse)"]
     assert len(robustness.lines) == 3 and robustness.lines[1].get_color() == robustness.lines[2].get_color()
 
