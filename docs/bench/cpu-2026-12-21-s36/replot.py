@@ -1,5 +1,5 @@
 """Session 36: eval_sweeps.sh's figures again, from its eval.json and the sweeps' metrics, with
-evaluate.py's plots as of e200fa5 (a sweep's runs drawn as their group); the evaluation ran
+evaluate.py's plots as of 4997bbe (a sweep's runs drawn as their group); the evaluation ran
 before that change, and its numbers do not depend on the plots.
 
   python docs/bench/cpu-2026-12-21-s36/replot.py [EVAL_DIR] [OUT]   (default: eval/ and eval/ here)
