@@ -170,7 +170,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
                                 f"from a finished sweep cannot be rebuilt: evaluate its other runs by name")
             members.append({"index": len(runs), "settings": settings})
             runs.append((f"{name}/run-{i:03d}", run))
-        sweeps.append({"sweep": name, "axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
+        sweeps.append({"axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
     for _, run in runs:
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
@@ -179,7 +179,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
         for member in sweep["runs"]:
             member["run"] = runs[member.pop("index")][0]
         # named as its runs are (a/seeds and b/seeds for two sweeps of one folder name)
-        sweep["sweep"] = sweep["runs"][0]["run"].rsplit("/run-", 1)[0] if sweep["runs"] else sweep["sweep"]
+        sweep["sweep"] = sweep["runs"][0]["run"].rsplit("/run-", 1)[0]
     return runs, sweeps
 
 

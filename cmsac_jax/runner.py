@@ -496,7 +496,9 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         labelled.add(key)
         return ax.plot(x, y, ls=style, color=colors[group_of[name]], lw=0.9, alpha=0.75, label=label)[0]
 
-    styles = ("-", "--", ":", "-.")
+    styles = ("-", "--", ":", "-.")  # grouped: a phase's line style
+    variant_styles = ("-", ":", "-.")  # grouped: a variant's, beside the dashed path trained on
+    threshold_style = dict(ls=":", color="0.3", lw=1.5) if grouped else dict(ls="--", lw=0.8)
 
     # evaluation variants besides the training env (train.eval_trajectories: eval/<path>/...): the
     # last phase's return on each, the training env's own first (dashed)
@@ -520,7 +522,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 path_name = (trained_on or {}).get(name)
                 own = f"{path_name} (trained on)" if path_name else "trained on"
                 lines = [(own, f"eval/return_phase{last}", "--")] * bool(found)
-                others = [(v, f"eval/{v}/return_phase{last}", ("-", ":", "-.")[j % 3] if grouped else "-")
+                others = [(v, f"eval/{v}/return_phase{last}", variant_styles[j % 3] if grouped else "-")
                           for j, v in enumerate(found)]
                 for what, k, ls in lines + others:
                     pts = points(rows, k)
@@ -540,8 +542,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 if prefix == "J/phase":
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
-                        ax.axhline(thr[-1], ls=":" if grouped else "--", color="0.3" if grouped else line.get_color(),
-                                   lw=1.5 if grouped else 0.8)
+                        ax.axhline(thr[-1], **{"color": line.get_color(), **threshold_style})
         ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if grouped else title, fontsize=9)
         ax.set_xlabel("env steps")
         handles = ax.get_legend_handles_labels()[0]

@@ -106,17 +106,17 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     run_outs = [os.path.join(out, f"run-{i:03d}") for i in range(len(points))]
     groups = sweep_grid.programs(cfg, points)
     several = len(groups) > 1
-    for _, idx, base in groups:  # each program's backend and device layout, refused before the folder is made
-        check_backend(base)
-        parallel.mesh_shape(base.train, jax.device_count(), len(idx))
     prepare_run_dir(out, resume)
     if resume:  # before the sweep's own config.yaml is written again
         check_resume_config(out, sweep_grid.root_config(cfg, groups))
     programs = [(base, idx, os.path.join(out, "program-" + "-".join(map(str, values))) if several else out)
                 for values, idx, base in groups]
-    # every program's memory plan before anything is written or trained: a program that cannot
-    # fit is refused before the folder exists and before another program has trained
+    # every program's backend, device layout and memory plan before anything is written or
+    # trained: a program that cannot run or fit is refused before the folder exists and before
+    # another program has trained
     for base, idx, program_out in programs:
+        check_backend(base)
+        parallel.mesh_shape(base.train, jax.device_count(), len(idx))
         plan_memory(abstract_state(base, [points[i][1] for i in idx], env, make_trainer, hyperparams_from_config),
                     len(idx), log=(lambda line, where=program_out: print(f"{where}: {line}")) if several else print)
     # several programs: the sweep's own config.yaml (a fresh sweep's before anything trains; a
