@@ -1,6 +1,6 @@
 """Evaluate trained checkpoints on seen and unseen target paths and under disturbances.
 
-    python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N]    (a sweep's folder: all its runs)
+    python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N|best]    (a sweep's folder: all its runs)
         [--trajectories ellipse,s_curve,square,triangle] [--episodes 100]
         [--disturbance 0,5,10,20,40] [--video] [--video-size 640x480] [--out DIR]
 
@@ -39,11 +39,22 @@ class EvalError(ValueError):
     pass
 
 
+def _step(text: str) -> int | str:
+    if text == "best":
+        return text
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: give a checkpoint's env step (an integer) or 'best'") from None
+
+
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--run", action="append", required=True,
                    help="run folder (repeat to compare runs); a sweep's folder stands for all its runs")
-    p.add_argument("--step", type=int, default=None, help="checkpoint step (default: the latest)")
+    p.add_argument("--step", type=_step, default=None,
+                   help="checkpoint step, or 'best': the actor of each run's best evaluation while training "
+                        "(train.keep_best; chosen on the training path) (default: the latest)")
     p.add_argument("--trajectories", default="ellipse,s_curve,square,triangle",
                    help="paths to evaluate on, comma-separated (default: ellipse,s_curve,square,triangle)")
     p.add_argument("--episodes", type=int, default=100, help="episodes per path and magnitude (default: 100)")
@@ -67,6 +78,7 @@ class LoadedRun:
     actor: Any
     policy: Callable  # (actor_params, obs, key=None) -> actions
     program_key: str  # what the evaluation programs depend on besides the actor params
+    best: dict | None = None  # --step best: the training evaluation that chose it (metric, value)
 
 
 def _parse_list(text: str, kind, what: str) -> list:
@@ -226,15 +238,21 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
 
     import envs
     from cmsac_jax.checkpoint import Checkpointer
+    from cmsac_jax.runner import BEST_DIR
     from cmsac_jax.training import Hyperparams, make_trainer
 
     cfg = read_run_config(path, drop_sweep=True)
-    ckpt = Checkpointer(os.path.join(path, "checkpoints"), read_only=True)
+    best = step == "best"
+    ckpt = Checkpointer(os.path.join(path, BEST_DIR if best else "checkpoints"), read_only=True)
     try:  # closed on a refusal too
         steps = ckpt.steps()
+        if best and not steps:
+            raise EvalError(f"--step best: {path} keeps no best checkpoint ({path}/{BEST_DIR} is missing or empty): "
+                            "it was trained with train.keep_best=false, before train.py kept one, or stopped before "
+                            "its first evaluation after training began; leave --step out for its latest checkpoint")
         if not steps:
             raise EvalError(f"--run {path}: no finished checkpoint in {path}/checkpoints")
-        if step is None:
+        if step is None or best:
             step = steps[-1]
         elif step not in steps:
             raise EvalError(f"--step {step}: {path} has no checkpoint at that step; it has {', '.join(map(str, steps))}")
@@ -243,7 +261,7 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
         abstract = trainer.actor_params(jax.eval_shape(trainer.init, jax.random.PRNGKey(0),
                                                        Hyperparams.from_config(cfg.algo)))
         try:
-            actor, _ = ckpt.restore_actor(step, abstract)
+            actor, meta = ckpt.restore_actor(step, abstract)
         except Exception as e:
             raise EvalError(
                 f"--run {path}: the actor in checkpoint {step} does not match the shapes of its config.yaml "
@@ -258,7 +276,8 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
     program_key = repr((cfg.env, nets.num_agents, nets.agent_obs_size, nets.agent_action_size, nets.hidden_sizes,
                         nets.kernel, cfg.algo.matmul_precision))
     return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy,
-                     program_key=program_key)
+                     program_key=program_key,
+                     best={"metric": meta["metric"], "value": meta["value"]} if best else None)
 
 
 def _check_shapes(actor, abstract, path, step) -> None:
@@ -366,7 +385,9 @@ def write_markdown(result: dict, path: str) -> None:
               "|---|---|---|---|" + ("---|" if swept else "")]
     for name, r in runs.items():
         settings = ", ".join(f"{k}={v}" for k, v in r.get("settings", {}).items()) or "-"
-        lines.append(f"| {name} | {r['step']} | {r['trained_on']} | {r['algo']} |" + (f" {settings} |" if swept else ""))
+        step = r["step"] if "best" not in r else \
+            f"{r['step']} (best {r['best']['metric']} in training: {r['best']['value']:.3f})"
+        lines.append(f"| {name} | {step} | {r['trained_on']} | {r['algo']} |" + (f" {settings} |" if swept else ""))
     lines += ["", "## Per trajectory (mean ± std over episodes; rewards are sum r / T)", "",
               "| trajectory | run | target reward | lift reward | on-target ratio | episode length | terminations |",
               "|---|---|---|---|---|---|---|"]
@@ -590,7 +611,7 @@ def main(argv=None) -> int:
         folders, sweeps = expand_runs(args.run)
         runs = [load_run(path, args.step, name) for name, path in folders]
         steps_of = {r.name: r.step for r in runs}
-        for sweep in sweeps:
+        for sweep in sweeps if args.step != "best" else ():  # each run's best is at a step of its own
             steps = {m["run"]: steps_of[m["run"]] for m in sweep["runs"]}
             if len(set(steps.values())) > 1:
                 print(f"note: the runs of {sweep['sweep']} are at different steps "
@@ -684,6 +705,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
         per = evaluate_run(run.actor)
         entry = {"path": run.path, "step": run.step, "algo": run.cfg.algo.name, "trained_on": trained_on,
                  "trajectories": {t: summarize(per[i]) for i, t in enumerate(trajectories)}, "robustness": []}
+        if run.best is not None:  # --step best: what chose it
+            entry["best"] = run.best
         for m in mags:
             tr = per[cells.index((trained_on, float(m)))]["target_reward"]
             entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),

@@ -27,6 +27,7 @@ class CheckpointError(RuntimeError):
 RESUME_MAY_CHANGE = (
     "train.total_env_steps", "train.devices", "train.run_devices", "train.eval_every",
     "train.eval_episodes", "train.eval_trajectories", "train.checkpoint_every", "train.keep_checkpoints",
+    "train.keep_best",
 )
 
 

@@ -20,6 +20,7 @@ import json
 import math
 import os
 import re
+import shutil
 import signal
 import sys
 import threading
@@ -56,6 +57,71 @@ def _to_python(x: Any) -> Any:
 
 def _crossed(prev_steps: int, steps: int, every: int) -> bool:
     return steps // every > prev_steps // every
+
+
+def score_key(row: dict) -> str:
+    """The measure that ranks a sweep's runs and picks a run's best checkpoint: the task's
+    target reward where the report names it (train.py's aliases), else the last phase's return."""
+    if "eval/target_reward" in row:
+        return "eval/target_reward"
+    phases = sorted(k for k in row if k.startswith("eval/return_phase"))
+    return phases[-1] if phases else "eval/episode_length"
+
+
+BEST_DIR = "best"
+
+
+class BestActor:
+    """A run's best evaluation since training started (train.keep_best) and its actor, kept in
+    `<run>/best/` (one step: orbax keeps the newest, and a step is saved only when it scores
+    higher than every earlier one; a tie keeps the earlier).
+
+    A resumed run continues from a checkpoint at `resumed_step`: a best saved after that step
+    belongs to the training that was cut off, and is moved aside to `<run>/best.replaced/`
+    (kept, never deleted) so that the metrics and the best agree; one saved at or before it
+    stays the best to beat."""
+
+    def __init__(self, run_out: str, resumed_step: int):
+        self.directory = os.path.join(run_out, BEST_DIR)
+        self.step, self.value, self.metric = None, -math.inf, None
+        if os.path.isdir(self.directory):
+            reader = Checkpointer(self.directory, read_only=True)
+            try:
+                aside = []
+                for step in reversed(reader.steps()):
+                    if step <= resumed_step:
+                        try:
+                            meta = reader.meta(step)
+                            self.step, self.value, self.metric = step, float(meta["value"]), meta["metric"]
+                            break
+                        except Exception:  # a damaged step: orbax raises many kinds of errors
+                            pass
+                    aside.append(step)
+            finally:
+                reader.close()
+            if aside:
+                replaced = self.directory + ".replaced"
+                os.makedirs(replaced, exist_ok=True)
+                for step in aside:
+                    shutil.move(os.path.join(self.directory, str(step)),
+                                os.path.join(replaced, f"{step}-{int(time.time())}"))
+                print(f"moved {self.directory} step(s) {aside} aside to {replaced}: saved after the checkpoint "
+                      f"the run resumes from (env step {resumed_step}), or unreadable", file=sys.stderr)
+        self.ckpt = Checkpointer(self.directory, max_to_keep=1)
+
+    def offer(self, env_steps: int, eval_row: Mapping, actor: Any, meta: dict) -> None:
+        """Saves the actor's parameters if this evaluation scores higher than the best so far."""
+        key = score_key(eval_row)
+        value = eval_row.get(key)
+        if env_steps <= 0 or value is None or not value > self.value:
+            return
+        self.step, self.value, self.metric = env_steps, float(value), key
+        self.ckpt.save(env_steps, None, actor, dict(meta, metric=key, value=self.value))
+
+    def summary(self) -> dict | None:
+        if self.step is None:
+            return None
+        return {"env_steps": self.step, "metric": self.metric, "value": self.value}
 
 
 def read_metrics(path: str) -> list[dict]:
@@ -267,7 +333,9 @@ def train_runs(
         os.makedirs(r.out, exist_ok=True)
     run_ckpts = [root_ckpt] if not batched else [
         Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
-    checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts]}.values())
+    bests = [BestActor(r.out, step if restored is not None else 0) for r in runs] \
+        if base_cfg.train.keep_best else []
+    checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts, *(b.ckpt for b in bests)]}.values())
     with open(os.path.join(out, "config.yaml"), "w") as f:
         f.write(config_lib.dump(base_cfg))
     if batched:
@@ -326,7 +394,8 @@ def train_runs(
             dt = time.time() - t0
             prev, env_steps = chunk * chunk_steps, (chunk + 1) * chunk_steps
             last = chunk == n_chunks - 1
-            if _crossed(prev, env_steps, base_cfg.train.eval_every) or last:
+            evaluated = _crossed(prev, env_steps, base_cfg.train.eval_every) or last
+            if evaluated:
                 latest_eval = run_eval(state, env_steps)
             wall = wall_offset + time.time() - t_start
             for i, r in enumerate(runs):
@@ -337,9 +406,13 @@ def train_runs(
                        "env_steps_per_s": chunk_steps * len(runs) / max(dt, 1e-9), **mi, **latest_eval[i]}
                 r.rows.append(row)
                 _append(r.metrics_path, row)
+            meta = {"chunk": chunk + 1, "wall_s": wall}
+            actors = actor_params(state)  # a view of the state's leaves, fetched only by a save
+            if evaluated and bests:
+                with held_interrupt():
+                    for i, b in enumerate(bests):
+                        b.offer(env_steps, latest_eval[i], unstack(actors, i), meta)
             if _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last:
-                meta = {"chunk": chunk + 1, "wall_s": wall}
-                actors = actor_params(state)
                 with held_interrupt():
                     root_ckpt.save(env_steps, state, actors, meta)
                     if batched:
@@ -355,14 +428,19 @@ def train_runs(
         bar.close()
         _close_all(checkpointers, raise_first=finished)  # after a loop error, that error is the one to see
 
-    summaries = [_write_summary(r, compile_s, plot, phases) for r in runs]
+    summaries = [_write_summary(r, compile_s, plot, phases, b.summary() if bests else None)
+                 for r, b in zip(runs, bests or [None] * len(runs))]
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 
-def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence[str] = ()) -> dict:
-    """summary.json (and the learning curve) of a run from its metrics rows."""
+def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence[str] = (),
+                   best: dict | None = None) -> dict:
+    """summary.json (and the learning curve) of a run from its metrics rows; best: its best
+    evaluation's step, measure and value (BestActor.summary), where it keeps one."""
     # the XLA flags the programs ran under (gpu_graphs), so timings of two runs can be compared
     s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
+    if best is not None:
+        s["best"] = best
     with open(os.path.join(r.out, "summary.json"), "w") as f:
         json.dump(s, f, indent=2)
     if plot:

@@ -24,7 +24,7 @@ import numpy as np
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel, sweep_grid
 from cmsac_jax.config import ConfigError
-from cmsac_jax.runner import RunResult, abstract_state, train_runs
+from cmsac_jax.runner import RunResult, abstract_state, score_key, train_runs
 from cmsac_jax.sweep_grid import grid
 from cmsac_jax.training import check_backend
 
@@ -91,13 +91,6 @@ def plan_memory(abstract_state: Any, num_runs: int, available: int | None = None
 # --------------------------------------------------------------------------- the sweep
 
 
-def _score_key(row: dict) -> str:
-    if "eval/target_reward" in row:
-        return "eval/target_reward"
-    phases = sorted(k for k in row if k.startswith("eval/return_phase"))
-    return phases[-1] if phases else "eval/episode_length"
-
-
 def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=False, aliases=None,
                 progress=True, plot=True) -> RunResult:
     from cmsac_jax.run_dir import check_resume_config, prepare_run_dir
@@ -142,7 +135,7 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
         final = run.rows[-1]
         entries.append({"run": os.path.basename(run.out), "settings": settings,
                         "final": {k: v for k, v in final.items() if k.startswith(("eval/", "J/"))}})
-    key = _score_key(runs[0].rows[-1])
+    key = score_key(runs[0].rows[-1])
     entries.sort(key=lambda e: -(e["final"].get(key) if e["final"].get(key) is not None else -np.inf))
     summary = {"num_runs": len(points), "programs": len(groups), "axes": {k: list(v) for k, v in cfg.sweep.axes.items()},
                "sorted_by": key, "runs": entries}

@@ -281,6 +281,24 @@ def test_over_seeds_plot_has_no_empty_disturbance_panel_without_magnitudes(tmp_p
     assert widths[1] > 1.8 * widths[0], widths  # bars alone, then bars and curves side by side
 
 
+def test_the_best_checkpoint_is_evaluated_and_named(smoke_run, tmp_path):
+    """`--step best`: each run's best actor while training, in <run>/eval-best, its table naming
+    the evaluation that chose it."""
+    run = tmp_path / "smoke"
+    shutil.copytree(smoke_run[0], run)
+    best = json.loads((run / "summary.json").read_text())["best"]
+    proc = run_cli("evaluate.py", "--run", str(run), "--step", "best", "--trajectories", "ellipse", "--episodes", "2",
+                   "--disturbance", "", "--no-progress", check=True)
+    entry = json.loads((run / "eval-best" / "eval.json").read_text())["runs"]["smoke"]
+    assert entry["step"] == best["env_steps"] and entry["best"] == {"metric": best["metric"], "value": best["value"]}
+    assert f"| smoke | {best['env_steps']} (best eval/target_reward in training: {best['value']:.3f}) |" in \
+        (run / "eval-best" / "eval.md").read_text()
+    shutil.rmtree(run / "best")  # as train.keep_best=false leaves a run
+    proc = run_cli("evaluate.py", "--run", str(run), "--step", "best", "--out", str(tmp_path / "never"), "--no-progress")
+    assert proc.returncode == 2 and "--step best: " in proc.stderr and "keeps no best checkpoint" in proc.stderr
+    assert "leave --step out" in proc.stderr and not (tmp_path / "never").exists()
+
+
 def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch, capsys):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt  # Ctrl-C while the evaluation program is being built

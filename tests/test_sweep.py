@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from cmsac_jax import config as config_lib
+from cmsac_jax.checkpoint import Checkpointer
 from cmsac_jax.config import ConfigError
 from cmsac_jax.run_dir import RunError
 from cmsac_jax.runner import train_run
@@ -70,6 +71,29 @@ def test_sweep_writes_one_run_folder_and_entry_per_run(sweep_result):
         assert config_lib.load(str(run / "config.yaml")).algo.actor_lr == LRS[i]
     assert (out / "sweep.md").read_text().startswith("# Sweep: 3 runs")
     assert "over_seeds" not in summary, "no seed axis: nothing to group over seeds"
+
+
+def test_each_sweep_run_keeps_its_own_best_actor(sweep_result):
+    """Each run's best evaluation (by the sweep's ranking key) and that step's actor of its own."""
+    cfg, out, result = sweep_result
+    abstract = jax.eval_shape(lambda s: make_trainer(cfg, ToyLiftTilt()).actor_params(s),
+                              jax.tree.map(lambda x: jax.ShapeDtypeStruct(x.shape[1:], x.dtype), result.state))
+    actors = []
+    for i, run in enumerate(result.runs):
+        key = json.loads((out / "sweep.json").read_text())["sorted_by"]
+        evaluated = [r for r in run.rows if r["env_steps"] > 0 and r["eval/env_steps"] == r["env_steps"]]
+        top = max(evaluated, key=lambda r: r[key])
+        assert json.loads((out / f"run-{i:03d}" / "summary.json").read_text())["best"] == \
+            {"env_steps": top["env_steps"], "metric": key, "value": top[key]}
+        best = Checkpointer(str(out / f"run-{i:03d}" / "best"), read_only=True)
+        full = Checkpointer(str(out / f"run-{i:03d}" / "checkpoints"), read_only=True)
+        assert best.steps() == [top["env_steps"]]
+        got, want = best.restore_actor(top["env_steps"], abstract)[0], full.restore_actor(top["env_steps"], abstract)[0]
+        best.close(), full.close()
+        for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
+            np.testing.assert_array_equal(a, b)
+        actors.append(got)
+    assert any(not np.array_equal(a, b) for a, b in zip(*map(jax.tree.leaves, actors[:2]))), "each run its own"
 
 
 def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):

@@ -44,6 +44,30 @@ def test_smoke_run_leaves_a_complete_run_folder(smoke_run):
     assert "done:" in proc.stdout and "eval/square/target_reward=" in proc.stdout
 
 
+def _best_row(rows):
+    """The evaluation after training began with the highest target reward (the first of a tie)."""
+    evaluated = [r for r in rows if r["env_steps"] > 0 and r["eval/env_steps"] == r["env_steps"]]
+    return max(evaluated, key=lambda r: r["eval/target_reward"])  # max keeps the first of equals
+
+
+def test_the_best_evaluation_keeps_its_actor(smoke_run):
+    """<run>/best/ holds the actor of the best evaluation: the same actor as the full checkpoint
+    of that step (smoke.yaml checkpoints every evaluated step), and summary.json names it."""
+    import evaluate
+
+    out, _ = smoke_run
+    best = _best_row(read_metrics(str(out / "metrics.jsonl")))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["best"] == {"env_steps": best["env_steps"], "metric": "eval/target_reward",
+                               "value": best["eval/target_reward"]}
+    assert sorted(os.listdir(out / "best")) == [str(best["env_steps"])]
+    chosen, same = evaluate.load_run(str(out), "best", "smoke"), evaluate.load_run(str(out), best["env_steps"], "smoke")
+    assert chosen.step == best["env_steps"] and chosen.best == {"metric": "eval/target_reward",
+                                                                 "value": best["eval/target_reward"]}
+    for a, b in zip(jax.tree.leaves(chosen.actor), jax.tree.leaves(same.actor)):
+        assert (a == b).all()
+
+
 def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
     import dataclasses
 
@@ -114,6 +138,13 @@ def test_resume_is_exact(smoke_run, killed_and_resumed):
     out, _ = killed_and_resumed
     reference = _strip(read_metrics(str(smoke_run[0] / "metrics.jsonl")))
     assert _strip(read_metrics(str(out / "metrics.jsonl"))) == reference
+
+
+def test_resume_keeps_the_best_of_the_unbroken_run(smoke_run, killed_and_resumed):
+    out, _ = killed_and_resumed
+    reference = json.loads((smoke_run[0] / "summary.json").read_text())["best"]
+    assert json.loads((out / "summary.json").read_text())["best"] == reference
+    assert sorted(os.listdir(out / "best")) == [str(reference["env_steps"])]
 
 
 def test_resume_skips_a_damaged_checkpoint(killed_and_resumed):
