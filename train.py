@@ -185,6 +185,10 @@ def main(argv=None) -> int:
     sweep = result.summary.get("sweep")
     where = f"{out} (best of {sweep['num_runs']} by {sweep['sorted_by']}: {sweep['runs'][0]['run']})" if sweep else out
     print(f"done: {where}  " + "  ".join(f"{k}={v:.4g}" for k, v in shown.items() if v is not None))
+    best = result.summary.get("best")
+    if best:  # a single run's (a sweep's runs each name theirs in their summary.json)
+        print(f"best: {best['metric']}={best['value']:.4g} at env step {best['env_steps']} "
+              f"({os.path.join(out, 'best')}; evaluate it with --step best)")
     return 0
 
 

@@ -55,12 +55,13 @@ def test_the_best_evaluation_keeps_its_actor(smoke_run):
     of that step (smoke.yaml checkpoints every evaluated step), and summary.json names it."""
     import evaluate
 
-    out, _ = smoke_run
+    out, proc = smoke_run
     best = _best_row(read_metrics(str(out / "metrics.jsonl")))
     summary = json.loads((out / "summary.json").read_text())
     assert summary["best"] == {"env_steps": best["env_steps"], "metric": "eval/target_reward",
                                "value": best["eval/target_reward"]}
     assert sorted(os.listdir(out / "best")) == [str(best["env_steps"])]
+    assert f"best: eval/target_reward={best['eval/target_reward']:.4g} at env step {best['env_steps']}" in proc.stdout
     chosen, same = evaluate.load_run(str(out), "best", "smoke"), evaluate.load_run(str(out), best["env_steps"], "smoke")
     assert chosen.step == best["env_steps"] and chosen.best == {"metric": "eval/target_reward",
                                                                  "value": best["eval/target_reward"]}
