@@ -102,9 +102,9 @@ class TrainConfig:
     eval_trajectories: tuple[str, ...] = ()
     checkpoint_every: int = 50_000
     keep_checkpoints: int = 3
-    # Also keep the actor of the best evaluation so far (after training starts) in <run>/best/,
-    # by the task's measure that train.py names (the tray: eval/target_reward on the training
-    # path); `evaluate.py --step best` evaluates it.
+    # Also keep the actor of the best evaluation since training began in <run>/best/, by the
+    # measure that ranks a sweep's runs (the tray: eval/target_reward on the training path);
+    # `evaluate.py --step best` evaluates it.
     keep_best: bool = True
     # How many of an iteration's updates_per_step gradient updates one loop body holds
     # (lax.scan's unroll; it must divide updates_per_step). Same results, another program.

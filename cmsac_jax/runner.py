@@ -109,13 +109,15 @@ class BestActor:
                       f"the run resumes from (env step {resumed_step}), or unreadable", file=sys.stderr)
         self.ckpt = Checkpointer(self.directory, max_to_keep=1)
 
-    def offer(self, env_steps: int, eval_row: Mapping, actor: Any, meta: dict) -> None:
-        """Saves the actor's parameters if this evaluation scores higher than the best so far."""
+    def improves(self, env_steps: int, eval_row: Mapping) -> bool:
+        """Whether this evaluation (after training began) scores higher than the best so far."""
+        value = eval_row.get(score_key(eval_row))
+        return env_steps > 0 and value is not None and value > self.value
+
+    def save(self, env_steps: int, eval_row: Mapping, actor: Any, meta: dict) -> None:
+        """Makes this evaluation the best and starts saving its actor's parameters."""
         key = score_key(eval_row)
-        value = eval_row.get(key)
-        if env_steps <= 0 or value is None or not value > self.value:
-            return
-        self.step, self.value, self.metric = env_steps, float(value), key
+        self.step, self.value, self.metric = env_steps, float(eval_row[key]), key
         self.ckpt.save(env_steps, None, actor, dict(meta, metric=key, value=self.value))
 
     def summary(self) -> dict | None:
@@ -407,11 +409,12 @@ def train_runs(
                 r.rows.append(row)
                 _append(r.metrics_path, row)
             meta = {"chunk": chunk + 1, "wall_s": wall}
-            actors = actor_params(state)  # a view of the state's leaves, fetched only by a save
-            if evaluated and bests:
+            actors = actor_params(state)
+            better = [i for i, b in enumerate(bests) if evaluated and b.improves(env_steps, latest_eval[i])]
+            if better:
                 with held_interrupt():
-                    for i, b in enumerate(bests):
-                        b.offer(env_steps, latest_eval[i], unstack(actors, i), meta)
+                    for i in better:
+                        bests[i].save(env_steps, latest_eval[i], unstack(actors, i), meta)
             if _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last:
                 with held_interrupt():
                     root_ckpt.save(env_steps, state, actors, meta)

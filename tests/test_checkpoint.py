@@ -37,11 +37,12 @@ def test_the_best_actor_is_saved_only_when_it_scores_higher(tmp_path):
     best = _best_of(tmp_path, 0)
     actor = lambda v: {"w": np.full(3, v, np.float32)}
     row = lambda v: {"eval/target_reward": v, "eval/return_phase1": 9.0}  # the target reward is the measure
-    best.offer(0, row(0.9), actor(0), {"chunk": 0})  # before training: not a candidate
-    best.offer(400, row(None), actor(1), {"chunk": 1})  # NaN (None in the metrics): not a candidate
+    assert not best.improves(0, row(0.9)), "before training: not a candidate"
+    assert not best.improves(400, row(None)), "NaN (None in the metrics): not a candidate"
     assert best.summary() is None
     for step, value in [(800, 0.2), (1200, 0.5), (1600, 0.5), (2000, 0.4)]:
-        best.offer(step, row(value), actor(step), {"chunk": step // 400})
+        if best.improves(step, row(value)):
+            best.save(step, row(value), actor(step), {"chunk": step // 400})
     best.ckpt.wait()
     assert best.summary() == {"env_steps": 1200, "metric": "eval/target_reward", "value": 0.5}, "a tie keeps the earlier"
     assert best.ckpt.steps() == [1200]
@@ -53,11 +54,12 @@ def test_the_best_actor_is_saved_only_when_it_scores_higher(tmp_path):
 
 def test_a_resume_keeps_an_earlier_best_and_moves_a_later_one_aside(tmp_path, capsys):
     best = _best_of(tmp_path, 0)
-    best.offer(800, {"eval/target_reward": 0.3}, {"w": np.zeros(2)}, {})
+    best.save(800, {"eval/target_reward": 0.3}, {"w": np.zeros(2)}, {})
     best.ckpt.close()
     kept = _best_of(tmp_path, 800)  # resumed from the checkpoint at 800: the best so far stands
     assert kept.summary() == {"env_steps": 800, "metric": "eval/target_reward", "value": 0.3}
-    kept.offer(1200, {"eval/target_reward": 0.6}, {"w": np.ones(2)}, {})
+    assert kept.improves(1200, {"eval/target_reward": 0.6}) and not kept.improves(1200, {"eval/target_reward": 0.3})
+    kept.save(1200, {"eval/target_reward": 0.6}, {"w": np.ones(2)}, {})
     kept.ckpt.close()
     assert not (tmp_path / "best.replaced").exists()
     resumed = _best_of(tmp_path, 800)  # killed after 1200's best, resumed from 800 again
