@@ -447,14 +447,32 @@ def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence
     with open(os.path.join(r.out, "summary.json"), "w") as f:
         json.dump(s, f, indent=2)
     if plot:
-        _plot_run(r, phases)
+        _plot_run(r, phases, best)
     return s
 
 
-def _plot_run(r: Run, phases: Sequence[str] = ()) -> None:
+def _plot_run(r: Run, phases: Sequence[str] = (), best: dict | None = None) -> None:
     name = os.path.basename(r.out.rstrip("/"))
     plot_learning_curves({name: r.rows}, os.path.join(r.out, "learning_curve.png"), phases,
-                         trained_on={name: r.cfg.env.trajectory})
+                         trained_on={name: r.cfg.env.trajectory},
+                         best={name: best["env_steps"]} if best else None)
+
+
+def read_best(run_out: str) -> dict | None:
+    """The best evaluation that `<run>/best/` holds (BestActor.summary's form), read only; None
+    without one."""
+    directory = os.path.join(run_out, BEST_DIR)
+    if not os.path.isdir(directory):
+        return None
+    reader = Checkpointer(directory, read_only=True)
+    try:
+        steps = reader.steps()
+        if not steps:
+            return None
+        meta = reader.meta(steps[-1])
+        return {"env_steps": steps[-1], "metric": meta["metric"], "value": float(meta["value"])}
+    finally:
+        reader.close()
 
 
 def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,
@@ -471,9 +489,9 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: 
             with open(path) as f:
                 summaries.append(json.load(f))
             if plot and not os.path.isfile(os.path.join(r.out, "learning_curve.png")):
-                _plot_run(r, phases)
+                _plot_run(r, phases, summaries[-1].get("best"))
         else:
-            summaries.append(_write_summary(r, None, plot, phases))
+            summaries.append(_write_summary(r, None, plot, phases, read_best(r.out) if cfg.train.keep_best else None))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 
@@ -535,7 +553,8 @@ def run_summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
 
 
 def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names: Sequence[str] = (),
-                         trained_on: Mapping[str, str] | None = None, groups: Mapping[str, str] | None = None) -> None:
+                         trained_on: Mapping[str, str] | None = None, groups: Mapping[str, str] | None = None,
+                         best: Mapping[str, int] | None = None) -> None:
     """Eval returns per phase, constraint estimates against thresholds, and phase fractions.
 
     The last two panels show only runs with constraint phases (C-MSAC: a run whose metrics have
@@ -546,7 +565,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
 
     groups: {run: group}, e.g. a sweep's setting over its seeds. When some runs share a group,
     each group gets one colour and its runs thin lines, the phases (or paths) told apart by line
-    style, with one legend entry per group and phase: a sweep of many runs stays readable."""
+    style, with one legend entry per group and phase: a sweep of many runs stays readable.
+
+    best: {run: env step} of the evaluation whose actor the run keeps in best/, marked by a
+    dotted vertical line on the eval returns."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -624,6 +646,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
                         ax.axhline(thr[-1], **{"color": line.get_color(), **threshold_style})
+        if prefix == "eval/return_phase":
+            for name, step in (best or {}).items():
+                what = "best/" if len(runs) == 1 else f"{name}: best/"
+                ax.axvline(step, ls=":", lw=1, color="0.45", label=f"{what} (env step {step:,})")
         ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if grouped else title, fontsize=9)
         ax.set_xlabel("env steps")
         handles = ax.get_legend_handles_labels()[0]

@@ -69,6 +69,20 @@ def test_the_best_evaluation_keeps_its_actor(smoke_run):
         assert (a == b).all()
 
 
+def test_the_learning_curve_marks_the_best_evaluation(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    from cmsac_jax.runner import plot_learning_curves
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    rows = [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": 0.1 * s} for s in (0, 400, 800)]
+    plot_learning_curves({"run": rows}, str(tmp_path / "a.png"), ("lift",), best={"run": 400})
+    panel = figures[0].axes[0]
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == ["phase 0 (lift)", "best/ (env step 400)"]
+    assert list(panel.lines[-1].get_xdata()) == [400, 400], "a vertical line at the best evaluation's step"
+
+
 def test_a_length_far_from_whole_chunks_is_noted(smoke_run):
     import dataclasses
 
@@ -172,6 +186,7 @@ def test_resume_of_a_finished_run_compiles_and_rewrites_nothing(smoke_run, tmp_p
     summary = json.loads((out / "summary.json").read_text())
     assert summary["env_steps"] == 1600 and summary["compile_s"] is None
     assert summary["final"] == json.loads(before["summary.json"])["final"]
+    assert summary["best"] == json.loads(before["summary.json"])["best"], "read back from best/"
     assert {p: (out / p).read_bytes() for p in ("config.yaml", "metrics.jsonl")} == {
         p: before[p] for p in ("config.yaml", "metrics.jsonl")}
 
