@@ -238,20 +238,17 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
 
     import envs
     from cmsac_jax.checkpoint import Checkpointer
-    from cmsac_jax.runner import BEST_DIR
     from cmsac_jax.training import Hyperparams, make_trainer
+
+    from cmsac_jax.run_dir import BEST_DIR
 
     cfg = read_run_config(path, drop_sweep=True)
     best = step == "best"
     ckpt = Checkpointer(os.path.join(path, BEST_DIR if best else "checkpoints"), read_only=True)
     try:  # closed on a refusal too
         steps = ckpt.steps()
-        if best and not steps:
-            raise EvalError(f"--step best: {path} keeps no best checkpoint ({path}/{BEST_DIR} is missing or empty): "
-                            "it was trained with train.keep_best=false, before train.py kept one, or stopped before "
-                            "its first evaluation after training began; leave --step out for its latest checkpoint")
         if not steps:
-            raise EvalError(f"--run {path}: no finished checkpoint in {path}/checkpoints")
+            raise EvalError(f"--run {path}: no finished checkpoint in {ckpt.directory}")
         if step is None or best:
             step = steps[-1]
         elif step not in steps:
@@ -278,6 +275,15 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
     return LoadedRun(name=name, path=path, cfg=cfg, step=step, actor=actor, policy=trainer.policy,
                      program_key=program_key,
                      best={"metric": meta["metric"], "value": meta["value"]} if best else None)
+
+
+def _has_best(path: str) -> bool:
+    """Whether a run folder holds a finished best step (orbax names it by its env step; one being
+    written has a suffix), without opening it."""
+    from cmsac_jax.run_dir import BEST_DIR
+
+    directory = os.path.join(path, BEST_DIR)
+    return os.path.isdir(directory) and any(name.isdigit() for name in os.listdir(directory))
 
 
 def _check_shapes(actor, abstract, path, step) -> None:
@@ -609,6 +615,14 @@ def main(argv=None) -> int:
 
         compile_cache.enable()
         folders, sweeps = expand_runs(args.run)
+        if args.step == "best":  # every run named at once, before any is loaded
+            missing = [path for _, path in folders if not _has_best(path)]
+            if missing:
+                raise EvalError(
+                    f"--step best: {', '.join(missing)} keep{'s' if len(missing) == 1 else ''} no best checkpoint "
+                    "(best/ missing or empty): trained with train.keep_best=false or before train.py kept "
+                    "one, or stopped before an evaluation after training began scored a number; leave --step "
+                    "out for the latest checkpoints")
         runs = [load_run(path, args.step, name) for name, path in folders]
         steps_of = {r.name: r.step for r in runs}
         for sweep in sweeps if args.step != "best" else ():  # each run's best is at a step of its own

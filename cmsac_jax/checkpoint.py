@@ -126,6 +126,9 @@ class Checkpointer:
         items["meta"] = ocp.args.JsonSave(meta)
         self._manager.save(int(step), args=ocp.args.Composite(**items), force=True)
 
+    def delete(self, step: int) -> None:
+        self._manager.delete(step)
+
     def wait(self) -> None:
         """Blocks until the save in flight (if any) is complete on disk."""
         self._manager.wait_until_finished()

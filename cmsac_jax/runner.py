@@ -35,8 +35,8 @@ from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer
-from cmsac_jax.run_dir import (CheckpointError, RunError, check_resume_config, num_chunks, prepare_run_dir,
-                               steps_per_chunk)
+from cmsac_jax.run_dir import (BEST_DIR, CheckpointError, RunError, check_resume_config, num_chunks,
+                               prepare_run_dir, steps_per_chunk)
 from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
@@ -68,46 +68,73 @@ def score_key(row: dict) -> str:
     return phases[-1] if phases else "eval/episode_length"
 
 
-BEST_DIR = "best"
+def settle_best(run_out: str, resumed_step: int) -> None:
+    """Before a run trains on from `resumed_step` (0: from the start): steps of `<run>/best/`
+    saved after it belong to the training that was cut off, and unreadable ones to none; both
+    are moved aside to `<run>/best.replaced/` (kept, never deleted), so that what best/ holds
+    always matches a line of the metrics that the run keeps. Done whether or not the resumed
+    run keeps a best (train.keep_best)."""
+    directory = os.path.join(run_out, BEST_DIR)
+    if not os.path.isdir(directory):
+        return
+    reader = Checkpointer(directory, read_only=True)
+    try:
+        aside = []
+        for step in reader.steps():
+            try:
+                reader.meta(step)
+                readable = True
+            except Exception:  # a damaged step: orbax raises many kinds of errors
+                readable = False
+            if step > resumed_step or not readable:
+                aside.append(step)
+    finally:
+        reader.close()
+    if aside:
+        replaced = directory + ".replaced"
+        os.makedirs(replaced, exist_ok=True)
+        for step in aside:
+            shutil.move(os.path.join(directory, str(step)), os.path.join(replaced, f"{step}-{int(time.time())}"))
+        print(f"moved {directory} step(s) {aside} aside to {replaced}: saved after the checkpoint the run "
+              f"resumes from (env step {resumed_step}), or unreadable", file=sys.stderr)
+
+
+def read_best(run_out: str) -> dict | None:
+    """The best evaluation that `<run>/best/` holds (its newest step: a step is saved only when it
+    beats every earlier one), read only; None without one."""
+    directory = os.path.join(run_out, BEST_DIR)
+    if not os.path.isdir(directory):
+        return None
+    reader = Checkpointer(directory, read_only=True)
+    try:
+        steps = reader.steps()
+        if not steps:
+            return None
+        meta = reader.meta(steps[-1])
+        return {"env_steps": steps[-1], "metric": meta["metric"], "value": float(meta["value"]),
+                "since_env_steps": int(meta.get("since_env_steps", 0))}
+    finally:
+        reader.close()
 
 
 class BestActor:
-    """A run's best evaluation since training started (train.keep_best) and its actor, kept in
-    `<run>/best/` (one step: orbax keeps the newest, and a step is saved only when it scores
-    higher than every earlier one; a tie keeps the earlier).
+    """A run's best evaluation since training began (train.keep_best) and its actor, in
+    `<run>/best/`: a step is saved only when it scores higher than every earlier one (a tie
+    keeps the earlier), so the newest step is the best.
 
-    A resumed run continues from a checkpoint at `resumed_step`: a best saved after that step
-    belongs to the training that was cut off, and is moved aside to `<run>/best.replaced/`
-    (kept, never deleted) so that the metrics and the best agree; one saved at or before it
-    stays the best to beat."""
+    Older steps are deleted only once no checkpoint that a resume could start from comes before
+    the newer best (`prune`): a resumed run (after `settle_best`) finds in best/ the best as of
+    its checkpoint, and beats that. `since`: the env step the best was first kept from (a run
+    that started without one, or resumed with train.keep_best turned on, or from before it
+    existed, keeps the best of its evaluations since that resume)."""
 
-    def __init__(self, run_out: str, resumed_step: int):
+    def __init__(self, run_out: str, since: int):
         self.directory = os.path.join(run_out, BEST_DIR)
-        self.step, self.value, self.metric = None, -math.inf, None
-        if os.path.isdir(self.directory):
-            reader = Checkpointer(self.directory, read_only=True)
-            try:
-                aside = []
-                for step in reversed(reader.steps()):
-                    if step <= resumed_step:
-                        try:
-                            meta = reader.meta(step)
-                            self.step, self.value, self.metric = step, float(meta["value"]), meta["metric"]
-                            break
-                        except Exception:  # a damaged step: orbax raises many kinds of errors
-                            pass
-                    aside.append(step)
-            finally:
-                reader.close()
-            if aside:
-                replaced = self.directory + ".replaced"
-                os.makedirs(replaced, exist_ok=True)
-                for step in aside:
-                    shutil.move(os.path.join(self.directory, str(step)),
-                                os.path.join(replaced, f"{step}-{int(time.time())}"))
-                print(f"moved {self.directory} step(s) {aside} aside to {replaced}: saved after the checkpoint "
-                      f"the run resumes from (env step {resumed_step}), or unreadable", file=sys.stderr)
-        self.ckpt = Checkpointer(self.directory, max_to_keep=1)
+        kept = read_best(run_out)
+        self.since = kept["since_env_steps"] if kept else since
+        self.step, self.value, self.metric = (kept["env_steps"], kept["value"], kept["metric"]) if kept else \
+            (None, -math.inf, None)
+        self.ckpt = Checkpointer(self.directory, max_to_keep=None)
 
     def improves(self, env_steps: int, eval_row: Mapping) -> bool:
         """Whether this evaluation (after training began) scores higher than the best so far."""
@@ -118,12 +145,21 @@ class BestActor:
         """Makes this evaluation the best and starts saving its actor's parameters."""
         key = score_key(eval_row)
         self.step, self.value, self.metric = env_steps, float(eval_row[key]), key
-        self.ckpt.save(env_steps, None, actor, dict(meta, metric=key, value=self.value))
+        self.ckpt.save(env_steps, None, actor, dict(meta, metric=key, value=self.value, since_env_steps=self.since))
+
+    def prune(self, floor: int) -> None:
+        """Deletes the steps older than the newest one at or before `floor`, the oldest env step a
+        resume could start from: that one is the best as of any later checkpoint."""
+        self.ckpt.wait()
+        steps = self.ckpt.steps()
+        older = [s for s in steps if s <= floor][:-1]
+        for step in older:
+            self.ckpt.delete(step)
 
     def summary(self) -> dict | None:
         if self.step is None:
             return None
-        return {"env_steps": self.step, "metric": self.metric, "value": self.value}
+        return {"env_steps": self.step, "metric": self.metric, "value": self.value, "since_env_steps": self.since}
 
 
 def read_metrics(path: str) -> list[dict]:
@@ -335,8 +371,10 @@ def train_runs(
         os.makedirs(r.out, exist_ok=True)
     run_ckpts = [root_ckpt] if not batched else [
         Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
-    bests = [BestActor(r.out, step if restored is not None else 0) for r in runs] \
-        if base_cfg.train.keep_best else []
+    resumed_from = step if restored is not None else 0
+    for r in runs:
+        settle_best(r.out, resumed_from)
+    bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
     checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts, *(b.ckpt for b in bests)]}.values())
     with open(os.path.join(out, "config.yaml"), "w") as f:
         f.write(config_lib.dump(base_cfg))
@@ -408,24 +446,32 @@ def train_runs(
                        "env_steps_per_s": chunk_steps * len(runs) / max(dt, 1e-9), **mi, **latest_eval[i]}
                 r.rows.append(row)
                 _append(r.metrics_path, row)
-            meta = {"chunk": chunk + 1, "wall_s": wall}
-            actors = actor_params(state)
             better = [i for i, b in enumerate(bests) if evaluated and b.improves(env_steps, latest_eval[i])]
-            if better:
+            checkpoint = _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last
+            if better or checkpoint:
+                meta = {"chunk": chunk + 1, "wall_s": wall}
+                actors = actor_params(state)
                 with held_interrupt():
                     for i in better:
                         bests[i].save(env_steps, latest_eval[i], unstack(actors, i), meta)
-            if _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last:
-                with held_interrupt():
-                    root_ckpt.save(env_steps, state, actors, meta)
-                    if batched:
-                        for i, c in enumerate(run_ckpts):
-                            c.save(env_steps, None, unstack(actors, i), meta)
+                    if checkpoint:
+                        # the checkpoints on disk before this one: the oldest a resume could start from
+                        retained = root_ckpt.steps()
+                        root_ckpt.save(env_steps, state, actors, meta)
+                        if batched:
+                            for i, c in enumerate(run_ckpts):
+                                c.save(env_steps, None, unstack(actors, i), meta)
+                        for b in bests if retained else ():
+                            b.prune(retained[0])
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
             if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
                 for c in checkpointers:
                     c.wait()  # the kill comes after every save started so far is on disk
                 os.kill(os.getpid(), signal.SIGKILL)
+        if bests:  # once the last checkpoint is on disk, a resume starts from it: only the best is left
+            root_ckpt.wait()
+            for b in bests:
+                b.prune(n_chunks * chunk_steps)
         finished = True
     finally:
         bar.close()
@@ -456,23 +502,6 @@ def _plot_run(r: Run, phases: Sequence[str] = (), best: dict | None = None) -> N
     plot_learning_curves({name: r.rows}, os.path.join(r.out, "learning_curve.png"), phases,
                          trained_on={name: r.cfg.env.trajectory},
                          best={name: best["env_steps"]} if best else None)
-
-
-def read_best(run_out: str) -> dict | None:
-    """The best evaluation that `<run>/best/` holds (BestActor.summary's form), read only; None
-    without one."""
-    directory = os.path.join(run_out, BEST_DIR)
-    if not os.path.isdir(directory):
-        return None
-    reader = Checkpointer(directory, read_only=True)
-    try:
-        steps = reader.steps()
-        if not steps:
-            return None
-        meta = reader.meta(steps[-1])
-        return {"env_steps": steps[-1], "metric": meta["metric"], "value": float(meta["value"])}
-    finally:
-        reader.close()
 
 
 def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,

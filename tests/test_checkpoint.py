@@ -28,8 +28,9 @@ def test_save_survives_the_device_buffers_being_freed(tmp_path):
 
 
 def _best_of(run, resumed_step):
-    from cmsac_jax.runner import BestActor
+    from cmsac_jax.runner import BestActor, settle_best
 
+    settle_best(str(run), resumed_step)
     return BestActor(str(run), resumed_step)
 
 
@@ -39,12 +40,18 @@ def test_the_best_actor_is_saved_only_when_it_scores_higher(tmp_path):
     row = lambda v: {"eval/target_reward": v, "eval/return_phase1": 9.0}  # the target reward is the measure
     assert not best.improves(0, row(0.9)), "before training: not a candidate"
     assert not best.improves(400, row(None)), "NaN (None in the metrics): not a candidate"
+    assert not best.improves(400, row(float("nan")))
     assert best.summary() is None
     for step, value in [(800, 0.2), (1200, 0.5), (1600, 0.5), (2000, 0.4)]:
         if best.improves(step, row(value)):
             best.save(step, row(value), actor(step), {"chunk": step // 400})
     best.ckpt.wait()
-    assert best.summary() == {"env_steps": 1200, "metric": "eval/target_reward", "value": 0.5}, "a tie keeps the earlier"
+    assert best.summary() == {"env_steps": 1200, "metric": "eval/target_reward", "value": 0.5,
+                              "since_env_steps": 0}, "a tie keeps the earlier"
+    assert best.ckpt.steps() == [800, 1200], "800 stays until no checkpoint a resume could use comes before 1200"
+    best.prune(1199)
+    assert best.ckpt.steps() == [800, 1200]
+    best.prune(1200)
     assert best.ckpt.steps() == [1200]
     restored, meta = best.ckpt.restore_actor(1200, {"w": jax.ShapeDtypeStruct((3,), np.float32)})
     np.testing.assert_array_equal(restored["w"], actor(1200)["w"])
@@ -52,19 +59,24 @@ def test_the_best_actor_is_saved_only_when_it_scores_higher(tmp_path):
     best.ckpt.close()
 
 
-def test_a_resume_keeps_an_earlier_best_and_moves_a_later_one_aside(tmp_path, capsys):
+def test_a_resume_finds_the_best_as_of_its_checkpoint(tmp_path, capsys):
+    from cmsac_jax.runner import read_best, settle_best
+
     best = _best_of(tmp_path, 0)
     best.save(800, {"eval/target_reward": 0.3}, {"w": np.zeros(2)}, {})
+    best.save(1200, {"eval/target_reward": 0.6}, {"w": np.ones(2)}, {})  # then killed, with a checkpoint at 800
     best.ckpt.close()
-    kept = _best_of(tmp_path, 800)  # resumed from the checkpoint at 800: the best so far stands
-    assert kept.summary() == {"env_steps": 800, "metric": "eval/target_reward", "value": 0.3}
-    assert kept.improves(1200, {"eval/target_reward": 0.6}) and not kept.improves(1200, {"eval/target_reward": 0.3})
-    kept.save(1200, {"eval/target_reward": 0.6}, {"w": np.ones(2)}, {})
-    kept.ckpt.close()
-    assert not (tmp_path / "best.replaced").exists()
-    resumed = _best_of(tmp_path, 800)  # killed after 1200's best, resumed from 800 again
-    assert resumed.summary() is None, "800's best was replaced by 1200's, which the resumed run trains again"
-    assert resumed.ckpt.steps() == []
+    resumed = _best_of(tmp_path, 800)
+    assert resumed.summary() == {"env_steps": 800, "metric": "eval/target_reward", "value": 0.3,
+                                 "since_env_steps": 0}, "the best as of the checkpoint is the one to beat"
+    assert not resumed.improves(1200, {"eval/target_reward": 0.3}) and resumed.improves(1200, {"eval/target_reward": 0.4})
+    resumed.ckpt.close()
     assert [p.name.split("-")[0] for p in (tmp_path / "best.replaced").iterdir()] == ["1200"], "kept, not deleted"
     assert "step(s) [1200] aside" in capsys.readouterr().err
-    resumed.ckpt.close()
+    settle_best(str(tmp_path), 0)  # as a resume with train.keep_best=false from a run with no checkpoint yet
+    assert read_best(str(tmp_path)) is None and len(list((tmp_path / "best.replaced").iterdir())) == 2
+    late = _best_of(tmp_path, 4000)  # a run resumed at 4000 with no best: its best is that of the evaluations since
+    late.save(4400, {"eval/target_reward": 0.1}, {"w": np.zeros(2)}, {})
+    late.ckpt.close()
+    assert read_best(str(tmp_path)) == {"env_steps": 4400, "metric": "eval/target_reward", "value": 0.1,
+                                        "since_env_steps": 4000}

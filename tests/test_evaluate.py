@@ -293,9 +293,12 @@ def test_the_best_checkpoint_is_evaluated_and_named(smoke_run, tmp_path):
     assert entry["step"] == best["env_steps"] and entry["best"] == {"metric": best["metric"], "value": best["value"]}
     assert f"| smoke | {best['env_steps']} (best eval/target_reward in training: {best['value']:.3f}) |" in \
         (run / "eval-best" / "eval.md").read_text()
-    shutil.rmtree(run / "best")  # as train.keep_best=false leaves a run
-    proc = run_cli("evaluate.py", "--run", str(run), "--step", "best", "--out", str(tmp_path / "never"), "--no-progress")
-    assert proc.returncode == 2 and "--step best: " in proc.stderr and "keeps no best checkpoint" in proc.stderr
+    without = tmp_path / "without"
+    shutil.copytree(run, without)
+    shutil.rmtree(without / "best")  # as train.keep_best=false leaves a run
+    proc = run_cli("evaluate.py", "--run", str(run), "--run", str(without), "--step", "best",
+                   "--out", str(tmp_path / "never"), "--no-progress")
+    assert proc.returncode == 2 and f"--step best: {without} keeps no best checkpoint" in proc.stderr, proc.stderr
     assert "leave --step out" in proc.stderr and not (tmp_path / "never").exists()
 
 

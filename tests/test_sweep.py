@@ -84,7 +84,7 @@ def test_each_sweep_run_keeps_its_own_best_actor(sweep_result):
         evaluated = [r for r in run.rows if r["env_steps"] > 0 and r["eval/env_steps"] == r["env_steps"]]
         top = max(evaluated, key=lambda r: r[key])
         assert json.loads((out / f"run-{i:03d}" / "summary.json").read_text())["best"] == \
-            {"env_steps": top["env_steps"], "metric": key, "value": top[key]}
+            {"env_steps": top["env_steps"], "metric": key, "value": top[key], "since_env_steps": 0}
         best = Checkpointer(str(out / f"run-{i:03d}" / "best"), read_only=True)
         full = Checkpointer(str(out / f"run-{i:03d}" / "checkpoints"), read_only=True)
         assert best.steps() == [top["env_steps"]]
@@ -278,6 +278,45 @@ def test_sweep_resume_continues_the_whole_sweep(sweep_result, tmp_path):
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
     rows = [json.loads(line) for line in (out / "run-001" / "metrics.jsonl").read_text().splitlines()]
     assert [r["env_steps"] for r in rows] == [0, 160, 320, 480, 640]
+
+
+def test_a_resumed_sweep_keeps_each_runs_best_as_of_its_checkpoint(tmp_path, monkeypatch):
+    """Stopped (Ctrl-C) after env step 480's evaluation and best saves but before a checkpoint
+    (320 is the last), then resumed: a best saved at 480 is moved aside, the best as of 320 is
+    the one to beat, and each run ends with the best of its own metrics."""
+    from cmsac_jax import runner
+
+    cfg = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}", "train.eval_every=160"])
+    out = tmp_path / "stopped"
+    update, calls = runner._Progress.update, []
+
+    def stop_after_480(self, n, postfix):
+        update(self, n, postfix)
+        calls.append(n)
+        if len(calls) == 3:  # chunks end at 160, 320, 480 env steps
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner._Progress, "update", stop_after_480)
+    with pytest.raises(KeyboardInterrupt):
+        train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, progress=False, plot=False)
+    monkeypatch.undo()
+    at_stop = [sorted(int(p.name) for p in (out / f"run-{i:03d}" / "best").iterdir() if p.name.isdigit())
+               for i in range(len(LRS))]
+    assert any(steps[-1] == 480 for steps in at_stop), f"no run's best came after its checkpoint: {at_stop}"
+    train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True, progress=False,
+                plot=False)
+    for i, steps in enumerate(at_stop):
+        run = out / f"run-{i:03d}"
+        rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
+        evaluated = [r for r in rows if r["env_steps"] > 0 and r["eval/env_steps"] == r["env_steps"]]
+        top = max(evaluated, key=lambda r: r["eval/return_phase1"])
+        assert json.loads((run / "summary.json").read_text())["best"] == {
+            "env_steps": top["env_steps"], "metric": "eval/return_phase1", "value": top["eval/return_phase1"],
+            "since_env_steps": 0}
+        assert sorted(p.name for p in (run / "best").iterdir()) == [str(top["env_steps"])]
+        aside = sorted(p.name.split("-")[0] for p in (run / "best.replaced").iterdir()) \
+            if (run / "best.replaced").exists() else []
+        assert aside == [str(s) for s in steps if s > 320], (steps, aside)
 
 
 def test_sweep_resume_refuses_a_removed_run_folder_and_finishes_nothing_twice(sweep_result, tmp_path):

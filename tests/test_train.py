@@ -59,7 +59,7 @@ def test_the_best_evaluation_keeps_its_actor(smoke_run):
     best = _best_row(read_metrics(str(out / "metrics.jsonl")))
     summary = json.loads((out / "summary.json").read_text())
     assert summary["best"] == {"env_steps": best["env_steps"], "metric": "eval/target_reward",
-                               "value": best["eval/target_reward"]}
+                               "value": best["eval/target_reward"], "since_env_steps": 0}
     assert sorted(os.listdir(out / "best")) == [str(best["env_steps"])]
     assert f"best: eval/target_reward={best['eval/target_reward']:.4g} at env step {best['env_steps']}" in proc.stdout
     chosen, same = evaluate.load_run(str(out), "best", "smoke"), evaluate.load_run(str(out), best["env_steps"], "smoke")
