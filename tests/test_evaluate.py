@@ -281,14 +281,14 @@ def test_over_seeds_plot_has_no_empty_disturbance_panel_without_magnitudes(tmp_p
     assert widths[1] > 1.8 * widths[0], widths  # bars alone, then bars and curves side by side
 
 
-def test_the_best_checkpoint_is_evaluated_and_named(smoke_run, tmp_path):
+def test_the_best_checkpoint_is_evaluated_and_named(smoke_run, tmp_path, capsys):
     """`--step best`: each run's best actor while training, in <run>/eval-best, its table naming
     the evaluation that chose it."""
     run = tmp_path / "smoke"
     shutil.copytree(smoke_run[0], run)
     best = json.loads((run / "summary.json").read_text())["best"]
-    proc = run_cli("evaluate.py", "--run", str(run), "--step", "best", "--trajectories", "ellipse", "--episodes", "2",
-                   "--disturbance", "", "--no-progress", check=True)
+    assert evaluate.main(["--run", str(run), "--step", "best", "--trajectories", "ellipse", "--episodes", "2",
+                          "--disturbance", "", "--no-progress"]) == 0
     entry = json.loads((run / "eval-best" / "eval.json").read_text())["runs"]["smoke"]
     assert entry["step"] == best["env_steps"] and entry["best"] == {"metric": best["metric"], "value": best["value"]}
     assert f"| smoke | {best['env_steps']} (best eval/target_reward in training: {best['value']:.3f}) |" in \
@@ -296,10 +296,12 @@ def test_the_best_checkpoint_is_evaluated_and_named(smoke_run, tmp_path):
     without = tmp_path / "without"
     shutil.copytree(run, without)
     shutil.rmtree(without / "best")  # as train.keep_best=false leaves a run
-    proc = run_cli("evaluate.py", "--run", str(run), "--run", str(without), "--step", "best",
-                   "--out", str(tmp_path / "never"), "--no-progress")
-    assert proc.returncode == 2 and f"--step best: {without} keeps no best checkpoint" in proc.stderr, proc.stderr
-    assert "leave --step out" in proc.stderr and not (tmp_path / "never").exists()
+    capsys.readouterr()
+    assert evaluate.main(["--run", str(run), "--run", str(without), "--step", "best", "--out", str(tmp_path / "never"),
+                          "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert f"--step best: {without} keeps no best checkpoint" in err and "leave --step out" in err, err
+    assert not (tmp_path / "never").exists()
 
 
 def test_an_interrupted_evaluation_leaves_no_folder_to_block_its_rerun(smoke_run, tmp_path, monkeypatch, capsys):
