@@ -20,13 +20,13 @@ class CheckpointError(RuntimeError):
     """A run's checkpoint cannot be restored (damaged, or of other shapes than the config's)."""
 
 
+# A run's best actor (train.keep_best), beside checkpoints/.
+BEST_DIR = "best"
+
 # What a resumed run may change: how long it trains, where it runs, when Python evaluates (and
 # on which paths besides the training one) and when it checkpoints. Everything else (the learner,
 # its hyperparameters, the env, the sweep's axes) comes back from the checkpoint, so a resume that
 # changed it would train on with the old values while its config.yaml said otherwise.
-# A run's best actor (train.keep_best), beside checkpoints/.
-BEST_DIR = "best"
-
 RESUME_MAY_CHANGE = (
     "train.total_env_steps", "train.devices", "train.run_devices", "train.eval_every",
     "train.eval_episodes", "train.eval_trajectories", "train.checkpoint_every", "train.keep_checkpoints",

@@ -129,23 +129,21 @@ class BestActor:
     existed, keeps the best of its evaluations since that resume)."""
 
     def __init__(self, run_out: str, since: int):
-        self.directory = os.path.join(run_out, BEST_DIR)
-        kept = read_best(run_out)
-        self.since = kept["since_env_steps"] if kept else since
-        self.step, self.value, self.metric = (kept["env_steps"], kept["value"], kept["metric"]) if kept else \
-            (None, -math.inf, None)
-        self.ckpt = Checkpointer(self.directory, max_to_keep=None)
+        self.best = read_best(run_out)  # read_best's form, or None before the first best
+        self.since = self.best["since_env_steps"] if self.best else since
+        self.ckpt = Checkpointer(os.path.join(run_out, BEST_DIR), max_to_keep=None)
 
     def improves(self, env_steps: int, eval_row: Mapping) -> bool:
         """Whether this evaluation (after training began) scores higher than the best so far."""
         value = eval_row.get(score_key(eval_row))
-        return env_steps > 0 and value is not None and value > self.value
+        return env_steps > 0 and value is not None and value > (self.best["value"] if self.best else -math.inf)
 
     def save(self, env_steps: int, eval_row: Mapping, actor: Any, meta: dict) -> None:
         """Makes this evaluation the best and starts saving its actor's parameters."""
         key = score_key(eval_row)
-        self.step, self.value, self.metric = env_steps, float(eval_row[key]), key
-        self.ckpt.save(env_steps, None, actor, dict(meta, metric=key, value=self.value, since_env_steps=self.since))
+        self.best = {"env_steps": env_steps, "metric": key, "value": float(eval_row[key]),
+                     "since_env_steps": self.since}
+        self.ckpt.save(env_steps, None, actor, dict(meta, **self.best))
 
     def prune(self, floor: int) -> None:
         """Deletes the steps older than the newest one at or before `floor`, the oldest env step a
@@ -155,11 +153,6 @@ class BestActor:
         older = [s for s in steps if s <= floor][:-1]
         for step in older:
             self.ckpt.delete(step)
-
-    def summary(self) -> dict | None:
-        if self.step is None:
-            return None
-        return {"env_steps": self.step, "metric": self.metric, "value": self.value, "since_env_steps": self.since}
 
 
 def read_metrics(path: str) -> list[dict]:
@@ -446,7 +439,7 @@ def train_runs(
                        "env_steps_per_s": chunk_steps * len(runs) / max(dt, 1e-9), **mi, **latest_eval[i]}
                 r.rows.append(row)
                 _append(r.metrics_path, row)
-            better = [i for i, b in enumerate(bests) if evaluated and b.improves(env_steps, latest_eval[i])]
+            better = [i for i, b in enumerate(bests) if b.improves(env_steps, latest_eval[i])] if evaluated else []
             checkpoint = _crossed(prev, env_steps, base_cfg.train.checkpoint_every) or last
             if better or checkpoint:
                 meta = {"chunk": chunk + 1, "wall_s": wall}
@@ -477,7 +470,7 @@ def train_runs(
         bar.close()
         _close_all(checkpointers, raise_first=finished)  # after a loop error, that error is the one to see
 
-    summaries = [_write_summary(r, compile_s, plot, phases, b.summary() if bests else None)
+    summaries = [_write_summary(r, compile_s, plot, phases, b.best if b else None)
                  for r, b in zip(runs, bests or [None] * len(runs))]
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
@@ -485,7 +478,7 @@ def train_runs(
 def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence[str] = (),
                    best: dict | None = None) -> dict:
     """summary.json (and the learning curve) of a run from its metrics rows; best: its best
-    evaluation's step, measure and value (BestActor.summary), where it keeps one."""
+    evaluation's step, measure and value (read_best's form), where it keeps one."""
     # the XLA flags the programs ran under (gpu_graphs), so timings of two runs can be compared
     s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
     if best is not None:

@@ -41,12 +41,12 @@ def test_the_best_actor_is_saved_only_when_it_scores_higher(tmp_path):
     assert not best.improves(0, row(0.9)), "before training: not a candidate"
     assert not best.improves(400, row(None)), "NaN (None in the metrics): not a candidate"
     assert not best.improves(400, row(float("nan")))
-    assert best.summary() is None
+    assert best.best is None
     for step, value in [(800, 0.2), (1200, 0.5), (1600, 0.5), (2000, 0.4)]:
         if best.improves(step, row(value)):
             best.save(step, row(value), actor(step), {"chunk": step // 400})
     best.ckpt.wait()
-    assert best.summary() == {"env_steps": 1200, "metric": "eval/target_reward", "value": 0.5,
+    assert best.best == {"env_steps": 1200, "metric": "eval/target_reward", "value": 0.5,
                               "since_env_steps": 0}, "a tie keeps the earlier"
     assert best.ckpt.steps() == [800, 1200], "800 stays until no checkpoint a resume could use comes before 1200"
     best.prune(1199)
@@ -67,7 +67,7 @@ def test_a_resume_finds_the_best_as_of_its_checkpoint(tmp_path, capsys):
     best.save(1200, {"eval/target_reward": 0.6}, {"w": np.ones(2)}, {})  # then killed, with a checkpoint at 800
     best.ckpt.close()
     resumed = _best_of(tmp_path, 800)
-    assert resumed.summary() == {"env_steps": 800, "metric": "eval/target_reward", "value": 0.3,
+    assert resumed.best == {"env_steps": 800, "metric": "eval/target_reward", "value": 0.3,
                                  "since_env_steps": 0}, "the best as of the checkpoint is the one to beat"
     assert not resumed.improves(1200, {"eval/target_reward": 0.3}) and resumed.improves(1200, {"eval/target_reward": 0.4})
     resumed.ckpt.close()
