@@ -13,7 +13,8 @@ lift and target rewards and J_lift against env steps.
 A NAME may stand for a group of runs, such as a sweep's seeds: its PATH is a comma-separated list
 or a glob (quoted, so that Python expands it). A group prints each run's summary and the mean and
 standard deviation over its runs; its plot is the mean over its runs, in a band from their lowest
-to their highest value at each evaluation.
+to their highest value at each evaluation. With --tests, each later group of several runs is
+tested against the first (Welch's t and Mann-Whitney's U, two-sided, on each per-run mean).
 
   python benchmarks/compare_runs.py "C-MSAC=runs/seeds/run-00[0-3]" "MSAC=runs/seeds/run-00[4-7]" --plot curves.png
 """
@@ -102,6 +103,26 @@ def group_summary(members: list[dict]) -> dict:
     return out
 
 
+def group_tests(members: dict[str, list[dict]]) -> list[dict]:
+    """Each later group against the first, on every per-run last-N mean (`summary`'s keys): the
+    two groups' means, Welch's t and Mann-Whitney's U, both two-sided. Groups of one run and keys
+    a run lacks are left out."""
+    from scipy import stats
+
+    (first, a_runs), *others = [(n, m) for n, m in members.items() if len(m) > 1] or [(None, [])]
+    out = []
+    for other, b_runs in others:
+        for key in dict.fromkeys(k for m in a_runs + b_runs for k in m if k.startswith("last")):
+            a, b = [m.get(key) for m in a_runs], [m.get(key) for m in b_runs]
+            if None in a or None in b:
+                continue
+            t, u = stats.ttest_ind(b, a, equal_var=False), stats.mannwhitneyu(b, a)  # signed: the later group's
+            out.append({"key": key, "a": first, "b": other, "mean_a": float(np.mean(a)), "mean_b": float(np.mean(b)),
+                        "welch_t": float(t.statistic), "welch_p": float(t.pvalue), "mann_whitney_u": float(u.statistic),
+                        "mann_whitney_p": float(u.pvalue)})
+    return out
+
+
 def _curve(name: str, group: list[list[dict]], x_of, y_of) -> tuple[np.ndarray, np.ndarray]:
     """The x values that every run of a group has, and the runs' y values there, (runs, points).
     Says so when a run has points beyond them (a run cut short shortens its whole group)."""
@@ -155,6 +176,8 @@ def main(argv=None):
     ap.add_argument("--after-steps", type=float, default=12e6, help="phase-1 share counted after this step")
     ap.add_argument("--plot", default=None, metavar="PNG", help="draw each group's mean curve and min-max band here")
     ap.add_argument("--title", default="learning curves", help="the plot's title")
+    ap.add_argument("--tests", action="store_true", help="each later group of several runs against the first: "
+                    "Welch's t and Mann-Whitney's U (two-sided) on every per-run last-N mean")
     args = ap.parse_args(argv)
     if args.last < 1:
         raise SystemExit(f"--last {args.last}: must be at least 1 (the number of evaluations averaged at the end)")
@@ -170,14 +193,17 @@ def main(argv=None):
                              f"as PATH,PATH,... or a quoted glob")
         paths[name] = expand(spec)
     runs = {name: [read(p) for p in group] for name, group in paths.items()}
-    for name, group in runs.items():
-        members = [summary(rows, args.last, args.after_steps) for rows in group]
+    members = {name: [summary(rows, args.last, args.after_steps) for rows in group] for name, group in runs.items()}
+    for name, group in members.items():
         if len(group) == 1:
-            print(name, json.dumps(members[0], indent=2))
+            print(name, json.dumps(group[0], indent=2))
             continue
-        for path, m in zip(paths[name], members):
+        for path, m in zip(paths[name], group):
             print(f"{name}: {path}", json.dumps(m))
-        print(f"{name} ({len(group)} runs)", json.dumps(group_summary(members), indent=2))
+        print(f"{name} ({len(group)} runs)", json.dumps(group_summary(group), indent=2))
+    for t in group_tests(members) if args.tests else ():
+        print(f"{t['key']}: {t['b']} {t['mean_b']:.3f} vs {t['a']} {t['mean_a']:.3f}: Welch t={t['welch_t']:.2f} "
+              f"p={t['welch_p']:.3g}; Mann-Whitney U={t['mann_whitney_u']:.0f} p={t['mann_whitney_p']:.3g}")
     if args.plot:
         plot(runs, args.plot, args.title)
         print(f"wrote {args.plot}")
