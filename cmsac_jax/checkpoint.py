@@ -110,9 +110,15 @@ class Checkpointer:
             read_only=read_only,
         )
         self._manager = ocp.CheckpointManager(self.directory, options=options)
+        self._read_only = read_only
 
     def steps(self) -> list[int]:
-        self._manager.reload()
+        """The steps kept. A writing manager's own list is kept by its saves and deletions (read
+        from disk when it opened): reading the folder again while a save is in flight would find
+        the steps its background thread is still deleting, put them back on that list and delete
+        them twice, or fail on a half-deleted one. A read-only one reads the folder afresh."""
+        if self._read_only:
+            self._manager.reload()
         return sorted(self._manager.all_steps())
 
     def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:

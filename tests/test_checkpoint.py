@@ -27,6 +27,27 @@ def test_save_survives_the_device_buffers_being_freed(tmp_path):
     ckpt.close()
 
 
+def test_steps_between_background_saves_keep_the_kept_steps(tmp_path, caplog):
+    """The training loop lists the kept checkpoints before each save, while the previous save
+    may still be deleting the oldest in the background: the list must be the manager's own, not a
+    read of the folder (which once put steps being deleted back on it: each then deleted twice,
+    one step too many left on disk, and at times a crash on a half-deleted folder)."""
+    import logging
+    import os
+
+    caplog.set_level(logging.WARNING)
+    ckpt = Checkpointer(str(tmp_path / "checkpoints"), max_to_keep=2)
+    state = {"a": jnp.ones((64, 1024)), "b": [jnp.zeros(100) for _ in range(20)]}
+    for i in range(1, 13):
+        assert ckpt.steps() == [400 * j for j in range(max(1, i - 2), i)]
+        ckpt.save(400 * i, state, {"w": jnp.ones((4, 4))}, {"chunk": i})
+    ckpt.wait()
+    ckpt.close()
+    on_disk = sorted(int(p) for p in os.listdir(tmp_path / "checkpoints") if p.isdigit())
+    assert on_disk == [4400, 4800], "max_to_keep=2 leaves the last two"
+    assert not [r for r in caplog.records if "for deletion" in r.getMessage()], "no step deleted twice"
+
+
 def _best_of(run, resumed_step):
     from cmsac_jax.runner import BestActor, settle_best
 
