@@ -162,7 +162,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
     from cmsac_jax.run_dir import sweep_of
     from cmsac_jax.sweep_grid import grid
 
-    runs, sweeps = [], []
+    runs, sweeps, given_as = [], [], []  # given_as: the --run that named each run
     for path in paths:
         cfg = read_run_config(path)
         name = os.path.basename(os.path.normpath(path))
@@ -172,6 +172,7 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
                             f"evaluate the sweep (--run {parent}) or its runs ({parent}/run-000 ...)")
         if not cfg.sweep.axes:
             runs.append((own_name(path), path))
+            given_as.append(path)
             continue
         members = []
         for i, (settings, _) in enumerate(grid(cfg)):
@@ -182,7 +183,14 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
                                 f"from a finished sweep cannot be rebuilt: evaluate its other runs by name")
             members.append({"index": len(runs), "settings": settings})
             runs.append((f"{name}/run-{i:03d}", run))
+            given_as.append(path)
         sweeps.append({"axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
+    seen = {}
+    for given, (_, run) in zip(given_as, runs):
+        first = seen.setdefault(os.path.realpath(run), given)
+        if first != given:
+            raise EvalError(f"--run {given}: names the run {run}, which --run {first} names as well (a sweep "
+                            "stands for all its runs); give each run once: the sweep, or some of its runs")
     for _, run in runs:
         if not os.path.isdir(os.path.join(run, "checkpoints")):
             raise EvalError(f"--run {run}: has no checkpoints/ folder; it has not saved a checkpoint yet")
@@ -277,13 +285,13 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
                      best={"metric": meta["metric"], "value": meta["value"]} if best else None)
 
 
-def _has_best(path: str) -> bool:
-    """Whether a run folder holds a finished best step (orbax names it by its env step; one being
-    written has a suffix), without opening it."""
+def _saved_steps(path: str, best: bool = False) -> list[int]:
+    """The finished steps of a run folder's checkpoints/ (best/ with `best`), without opening them:
+    orbax names a step's folder by its env step, and one being written has a suffix."""
     from cmsac_jax.run_dir import BEST_DIR
 
-    directory = os.path.join(path, BEST_DIR)
-    return os.path.isdir(directory) and any(name.isdigit() for name in os.listdir(directory))
+    directory = os.path.join(path, BEST_DIR if best else "checkpoints")
+    return sorted(int(n) for n in os.listdir(directory) if n.isdigit()) if os.path.isdir(directory) else []
 
 
 def _check_shapes(actor, abstract, path, step) -> None:
@@ -616,13 +624,20 @@ def main(argv=None) -> int:
         compile_cache.enable()
         folders, sweeps = expand_runs(args.run)
         if args.step == "best":  # every run named at once, before any is loaded
-            missing = [path for _, path in folders if not _has_best(path)]
+            missing = [path for _, path in folders if not _saved_steps(path, best=True)]
             if missing:
                 raise EvalError(
                     f"--step best: {', '.join(missing)} keep{'s' if len(missing) == 1 else ''} no best checkpoint "
                     "(best/ missing or empty): trained with train.keep_best=false or before train.py kept "
                     "one, or stopped before an evaluation after training began scored a number; leave --step "
                     "out for the latest checkpoints")
+        if isinstance(args.step, int):  # every run named at once, before any is loaded
+            lacking = [f"{path} has {', '.join(map(str, steps)) or 'none'}" for _, path in folders
+                       if args.step not in (steps := _saved_steps(path))]
+            if lacking:
+                raise EvalError(f"--step {args.step}: no checkpoint at that step in {len(lacking)} of the "
+                                f"{len(folders)} run(s): {'; '.join(lacking)}. Choose a step that every run has, "
+                                "or leave --step out for each run's latest")
         runs = [load_run(path, args.step, name) for name, path in folders]
         steps_of = {r.name: r.step for r in runs}
         for sweep in sweeps if args.step != "best" else ():  # each run's best is at a step of its own

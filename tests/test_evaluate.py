@@ -143,6 +143,15 @@ def test_a_sweep_with_a_missing_run_is_refused_before_any_work(evaluated, tmp_pa
     assert not (tmp_path / "o").exists()
 
 
+def test_a_sweep_given_with_one_of_its_runs_is_refused(evaluated, tmp_path, capsys):
+    _, out, _ = evaluated
+    sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
+    run = os.path.join(sweep, "run-001")
+    assert evaluate.main(["--run", sweep, "--run", run, "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    assert f"--run {run}: names the run {run}, which --run {sweep} names as well" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
+
+
 def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
     import imageio.v3 as iio
 
