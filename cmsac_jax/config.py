@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import collections.abc
 import dataclasses
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -356,7 +357,11 @@ def validate(cfg: Config) -> None:
          "algo.hidden_sizes", f"algo.network_kernel 'pallas' needs powers of two of at least 16 (Triton's tile "
          f"sizes), got {list(a.hidden_sizes)}; choose such sizes or --set algo.network_kernel=xla")
     for k in ("actor_lr", "critic_lr", "alpha_lr", "init_alpha"):
-        need(getattr(a, k) > 0, f"algo.{k}", f"must be > 0, got {getattr(a, k)}")
+        need(0 < getattr(a, k) < math.inf, f"algo.{k}", f"must be a finite number > 0, got {getattr(a, k)}")
+    for k in ("target_entropy", "constraint_reward", "msac_bias"):
+        v = getattr(a, k)
+        need(v is None or math.isfinite(v), f"algo.{k}", f"must be a finite number, got {v}")
+    need(all(math.isfinite(w) for w in a.msac_weights), "algo.msac_weights", f"must be finite numbers, got {list(a.msac_weights)}")
     need(0 < a.gamma < 1, "algo.gamma", f"must be in (0, 1), got {a.gamma}")
     need(0 < a.tau <= 1, "algo.tau", f"must be in (0, 1], got {a.tau}")
     need(a.batch_size > 0, "algo.batch_size", f"must be > 0, got {a.batch_size}")

@@ -137,6 +137,11 @@ def prepare_run_dir(out: str, resume: bool) -> None:
     if problem:
         raise RunError(f"--out {out}: {problem}; choose another folder with --out")
     if os.path.isdir(out) and os.listdir(out):
-        fix = ("pass --resume to continue that run, or choose another folder with --out"
-               if os.path.isfile(os.path.join(out, "config.yaml")) else "choose another folder with --out")
+        sweep = sweep_of(out)
+        if sweep is not None:  # a sweep's run resumes only with its sweep
+            fix = f"it is part of the sweep {sweep} (continue it with --out {sweep} --resume), or choose another folder with --out"
+        elif os.path.isfile(os.path.join(out, "config.yaml")):
+            fix = "pass --resume to continue that run, or choose another folder with --out"
+        else:
+            fix = "choose another folder with --out"
         raise RunError(f"{out} already exists and is never overwritten: {fix}")

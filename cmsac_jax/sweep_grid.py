@@ -81,7 +81,10 @@ def grid(cfg: config_lib.Config) -> list[tuple[dict, config_lib.Config]]:
     for values in itertools.product(*(cfg.sweep.axes[k] for k in keys)):
         run_cfg = dataclasses.replace(cfg, sweep=config_lib.SweepConfig())
         for k, v in zip(keys, values):
-            run_cfg = _replace(run_cfg, config_lib.axis_key(k), v)
+            try:
+                run_cfg = _replace(run_cfg, config_lib.axis_key(k), v)
+            except ConfigError as e:  # a value out of range: named as the axis value it is
+                raise ConfigError(f"sweep.{k}[{cfg.sweep.axes[k].index(v)}] = {v!r}: {e}") from None
         points.append((dict(zip(keys, values)), run_cfg))
     return points
 

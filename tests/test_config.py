@@ -58,6 +58,11 @@ def test_sweep_values_are_typed_as_their_keys():
         ("algo.name=ppo", "algo.name: 'ppo' is not allowed; choose one of 'cmsac', 'msac'"),
         ("algo.critic_update=some", "algo.critic_update: 'some' is not allowed; choose one of 'selected', 'all'"),
         ("algo.gamma=1.5", "algo.gamma: must be in (0, 1), got 1.5"),
+        ("algo.actor_lr=inf", "algo.actor_lr: must be a finite number > 0, got inf"),
+        ("algo.init_alpha=-1", "algo.init_alpha: must be a finite number > 0, got -1.0"),
+        ("algo.msac_bias=nan", "algo.msac_bias: must be a finite number, got nan"),
+        ("algo.target_entropy=-inf", "algo.target_entropy: must be a finite number, got -inf"),
+        ("algo.msac_weights=[0.85,nan]", "algo.msac_weights: must be finite numbers, got [0.85, nan]"),
         ("train.learning_starts=200000", "train.learning_starts: must be below train.total_env_steps=200000, got "
                                          "200000: the run would end before its first update"),
         ("train.total_env_steps=1e6x", "train.total_env_steps: expected an integer, got '1e6x'"),

@@ -1,6 +1,7 @@
 """Sweeps: every grid point in one vmapped program, equal to the same run trained alone."""
 
 import json
+import re
 
 import jax
 import numpy as np
@@ -247,6 +248,13 @@ def test_sweep_value_of_the_wrong_type_or_listed_twice_is_named(override, messag
     with pytest.raises(ConfigError) as e:
         check_sweep(cfg)
     assert message in str(e.value)
+
+
+def test_sweep_value_out_of_range_is_named_as_the_axis_value():
+    cfg = config_lib.load(None, ["sweep.algo.actor_lr=[1e-3,-1]"])
+    with pytest.raises(ConfigError, match=re.escape("sweep.algo.actor_lr[1] = -1.0: algo.actor_lr: must be a finite "
+                                                    "number > 0, got -1.0")):
+        grid(cfg)
 
 
 def test_memory_plan_refuses_what_cannot_fit_and_names_the_biggest_term():

@@ -285,6 +285,10 @@ def test_run_folders_are_refused_or_taken_as_they_are(tmp_path):
         with pytest.raises(RunError, match=f"part of the sweep {sweep}.*python train.py --out {sweep} --resume"):
             check_not_sweep_part(str(sweep / part))
     check_not_sweep_part(str(sweep))
+    (sweep / "run-001" / "config.yaml").write_text("x")  # a new run into a sweep's run: the fix is the sweep's
+    with pytest.raises(RunError, match=f"never overwritten: it is part of the sweep {sweep} \\(continue it with "
+                                       f"--out {sweep} --resume\\)"):
+        prepare_run_dir(str(sweep / "run-001"), resume=False)
     (sweep / "config.yaml").write_text("sweep:\n  axes: {}\n")
     check_not_sweep_part(str(sweep / "run-001"))  # a plain run's folder may be named run-001
 
