@@ -123,16 +123,19 @@ def group_tests(members: dict[str, list[dict]]) -> list[dict]:
     return out
 
 
-def _curve(name: str, group: list[list[dict]], x_of, y_of) -> tuple[np.ndarray, np.ndarray]:
+def _curve(name: str, group: list[list[dict]], x_of, y_of, said: set) -> tuple[np.ndarray, np.ndarray]:
     """The x values that every run of a group has, and the runs' y values there, (runs, points).
-    Says so when a run has points beyond them (a run cut short shortens its whole group)."""
+    Says so when a run has points beyond them (a run cut short shortens its whole group), once
+    per message (`said`: those given so far; panels of one group share their steps)."""
     per_run = [{x_of(r): y_of(r) for r in rows} for rows in group]
     xs = sorted(set.intersection(*(set(d) for d in per_run)))
     if not xs:
         raise SystemExit(f"{name}: its runs share no evaluation step; compare them one by one")
-    if any(len(d) > len(xs) for d in per_run):
-        print(f"warning: {name}: the plot keeps the {len(xs)} steps that all its runs have "
-              f"(its longest run has {max(len(d) for d in per_run)})", file=sys.stderr)
+    note = (f"warning: {name}: the plot keeps the {len(xs)} steps that all its runs have "
+            f"(its longest run has {max(len(d) for d in per_run)})")
+    if any(len(d) > len(xs) for d in per_run) and note not in said:
+        said.add(note)
+        print(note, file=sys.stderr)
     return np.asarray(xs), np.asarray([[d[x] for x in xs] for d in per_run])
 
 
@@ -143,7 +146,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
-    threshold = None
+    threshold, said = None, set()
     for name, group in runs.items():
         evals = [evaluations(rows) for rows in group]
         js = [[r for r in rows if r.get("J/phase0") is not None and r["env_steps"] > 0] for rows in group]
@@ -151,7 +154,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
                   (axes[1], evals, "eval/env_steps", "eval/target_reward"), (axes[2], js, "env_steps", "J/phase0")]
         label = name if len(group) == 1 else f"{name} ({len(group)} runs)"
         for ax, rows, xk, yk in panels:
-            x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk])
+            x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk], said)
             line, = ax.plot(x / 1e6, y.mean(axis=0), label=label)
             if len(group) > 1:
                 ax.fill_between(x / 1e6, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
@@ -192,6 +195,9 @@ def main(argv=None):
             raise SystemExit(f"{item!r}: the name {name!r} is given twice; give each group one NAME=, with its runs "
                              f"as PATH,PATH,... or a quoted glob")
         paths[name] = expand(spec)
+    if args.tests and sum(len(g) > 1 for g in paths.values()) < 2:
+        raise SystemExit("--tests compares groups of several runs: give at least two NAME=PATH,PATH,... (or "
+                         f"NAME='GLOB') of two runs or more each; got {', '.join(f'{n} ({len(g)})' for n, g in paths.items())}")
     runs = {name: [read(p) for p in group] for name, group in paths.items()}
     members = {name: [summary(rows, args.last, args.after_steps) for rows in group] for name, group in runs.items()}
     for name, group in members.items():

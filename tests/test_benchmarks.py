@@ -87,6 +87,8 @@ def test_compare_runs_tests_each_group_against_the_first(tmp_path, capsys):
     assert same["welch_t"] == 0 and same["welch_p"] == 1.0 and same["mann_whitney_p"] == 1.0
     compare_runs.main([f"A={tmp_path}/run-[0-2]", f"B={tmp_path}/run-[3-5]", "--last", "2", "--tests"])
     assert "last2_mean/eval/target_reward: B 0.885 vs A 0.585: Welch t=" in capsys.readouterr().out
+    with pytest.raises(SystemExit, match=r"--tests compares groups of several runs: .*got A \(3\), B \(1\)"):
+        compare_runs.main([f"A={tmp_path}/run-[0-2]", f"B={tmp_path}/run-6", "--tests"])
 
 
 def test_compare_runs_groups_a_sweeps_runs(tmp_path):
@@ -136,12 +138,14 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
 
 def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
     rows = lambda steps: [{"eval/env_steps": s, "y": s / 1e6} for s in steps]
-    x, y = compare_runs._curve("g", [rows([1e6, 2e6, 3e6]), rows([1e6, 2e6])], lambda r: r["eval/env_steps"],
-                               lambda r: r["y"])
+    said = set()
+    for _ in range(2):  # a group's panels share its steps: said once
+        x, y = compare_runs._curve("g", [rows([1e6, 2e6, 3e6]), rows([1e6, 2e6])], lambda r: r["eval/env_steps"],
+                                   lambda r: r["y"], said)
     assert x.tolist() == [1e6, 2e6] and y.shape == (2, 2) and y[0].tolist() == [1.0, 2.0]
-    assert "keeps the 2 steps" in capsys.readouterr().err
+    assert capsys.readouterr().err.count("keeps the 2 steps") == 1
     with pytest.raises(SystemExit, match="share no evaluation step"):
-        compare_runs._curve("g", [rows([1e6]), rows([2e6])], lambda r: r["eval/env_steps"], lambda r: r["y"])
+        compare_runs._curve("g", [rows([1e6]), rows([2e6])], lambda r: r["eval/env_steps"], lambda r: r["y"], said)
     # the plot of a one-run group and of a two-run group (its band) is written
     for i, target in enumerate((0.5, 0.7, 0.6)):
         _metrics(str(tmp_path / f"run-00{i}"), target, 3_000_000)
