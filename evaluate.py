@@ -619,9 +619,6 @@ def main(argv=None) -> int:
         problem = uncreatable(out)
         if problem:
             raise EvalError(f"--out {out}: {problem}; choose another folder with --out")
-        from cmsac_jax import compile_cache
-
-        compile_cache.enable()
         folders, sweeps = expand_runs(args.run)
         if args.step == "best":  # every run named at once, before any is loaded
             missing = [path for _, path in folders if not _saved_steps(path, best=True)]
@@ -638,6 +635,9 @@ def main(argv=None) -> int:
                 raise EvalError(f"--step {args.step}: no checkpoint at that step in {len(lacking)} of the "
                                 f"{len(folders)} run(s): {'; '.join(lacking)}. Choose a step that every run has, "
                                 "or leave --step out for each run's latest")
+        from cmsac_jax import compile_cache  # imports jax: after the refusals that need only the folders
+
+        compile_cache.enable()
         runs = [load_run(path, args.step, name) for name, path in folders]
         steps_of = {r.name: r.step for r in runs}
         for sweep in sweeps if args.step != "best" else ():  # each run's best is at a step of its own

@@ -279,6 +279,16 @@ def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args
     assert not out.exists()
 
 
+def test_a_step_that_a_run_lacks_is_refused_for_every_run_before_jax_is_imported(smoke_run, tmp_path):
+    run, _ = smoke_run
+    proc = run_cli("-X", "importtime", "evaluate.py", "--run", str(run), "--step", "7", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    assert f"--step 7: no checkpoint at that step in 1 of the 1 run(s): {run} has " in proc.stderr, proc.stderr
+    imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
+    assert "cmsac_jax.run_dir" in imported and not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
+    assert not (tmp_path / "o").exists()
+
+
 def test_over_seeds_plot_has_no_empty_disturbance_panel_without_magnitudes(tmp_path):
     import imageio.v3 as iio
 
