@@ -67,6 +67,14 @@ def check_resume_config(out: str, cfg: config_lib.Config) -> None:
             f"Drop those --set/--config values, or train a new run with another --out")
 
 
+def write_whole(path: str, text: str) -> None:
+    """Writes a file whole or not at all: a kill mid-write leaves the previous version (or none)."""
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
 def steps_per_chunk(cfg: config_lib.Config) -> int:
     return cfg.train.chunk_iterations * cfg.train.num_envs
 

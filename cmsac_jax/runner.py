@@ -36,7 +36,7 @@ from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer
 from cmsac_jax.run_dir import (BEST_DIR, CheckpointError, RunError, check_resume_config, num_chunks,
-                               prepare_run_dir, steps_per_chunk)
+                               prepare_run_dir, steps_per_chunk, write_whole)
 from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
@@ -74,7 +74,14 @@ def settle_best(run_out: str, resumed_step: int) -> None:
     are moved aside to `<run>/best.replaced/` (kept, never deleted), so that what best/ holds
     always matches a line of the metrics that the run keeps. Done whether or not the resumed
     run keeps a best (train.keep_best)."""
-    directory = os.path.join(run_out, BEST_DIR)
+    set_aside_after(os.path.join(run_out, BEST_DIR), resumed_step)
+
+
+def set_aside_after(directory: str, resumed_step: int) -> None:
+    """Moves the steps of a checkpoint folder saved after `resumed_step`, and unreadable ones,
+    to `<directory>.replaced/` (kept, never deleted), so that the resumed run can save those
+    steps again: a best (settle_best), or a sweep run's own actor checkpoints, which a kill
+    may have committed before the sweep's checkpoint of the same step."""
     if not os.path.isdir(directory):
         return
     reader = Checkpointer(directory, read_only=True)
@@ -91,7 +98,7 @@ def settle_best(run_out: str, resumed_step: int) -> None:
     finally:
         reader.close()
     if aside:
-        replaced = directory + ".replaced"
+        replaced = directory.rstrip("/") + ".replaced"
         os.makedirs(replaced, exist_ok=True)
         for step in aside:
             shutil.move(os.path.join(directory, str(step)), os.path.join(replaced, f"{step}-{int(time.time())}"))
@@ -171,11 +178,7 @@ def read_metrics(path: str) -> list[dict]:
 
 
 def _rewrite_metrics(path: str, rows: list[dict]) -> None:
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        for r in rows:
-            f.write(json.dumps(r) + "\n")
-    os.replace(tmp, path)
+    write_whole(path, "".join(json.dumps(r) + "\n" for r in rows))
 
 
 def _append(path: str, row: dict) -> None:
@@ -326,7 +329,10 @@ def train_runs(
 
     abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args)
 
-    root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints)
+    keep = base_cfg.train.keep_checkpoints
+    # a new run's checkpoints/ comes after its config.yaml: a kill in between would leave a folder
+    # that is neither empty nor a run (neither a new run nor --resume would take it)
+    root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=keep) if resume else None
     state, start_chunk, wall_offset, episodes = None, 0, 0.0, [0] * len(runs)
     try:  # a refusal, or a run already at its length, closes the checkpointer before anything is written
         restored = root_ckpt.restore_latest(parallel.with_shardings(abstract, shardings)) if resume else None
@@ -348,33 +354,38 @@ def train_runs(
                         f"run folder was removed or damaged, and --resume cannot rebuild its metrics; train again "
                         f"into another --out")
     except BaseException:
-        root_ckpt.close()
+        if root_ckpt is not None:
+            root_ckpt.close()
         raise
     if restored is not None:
         if start_chunk >= num_chunks(base_cfg):
             root_ckpt.close()
-            return _already_trained(out, runs, state, step, base_cfg, plot, phases)
+            return _already_trained(out, runs, state, step, meta, base_cfg, plot, phases,
+                                    (lambda i: unstack(actor_params(state), i)) if batched else None)
         print(f"resuming {out} from env step {step}", file=sys.stderr)
     elif resume:
         print(f"{out} has no checkpoint yet (stopped before its first save): training from the start",
               file=sys.stderr)
     if on_train is not None:
         on_train()
+    os.makedirs(out, exist_ok=True)
+    write_whole(os.path.join(out, "config.yaml"), config_lib.dump(base_cfg))
     for r in runs:
         os.makedirs(r.out, exist_ok=True)
-    run_ckpts = [root_ckpt] if not batched else [
-        Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=base_cfg.train.keep_checkpoints) for r in runs]
+        if batched:
+            write_whole(os.path.join(r.out, "config.yaml"), config_lib.dump(r.cfg))
     resumed_from = step if restored is not None else 0
+    if root_ckpt is None:
+        root_ckpt = Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=keep)
+    if batched:  # each run's own actor checkpoints after the sweep's: the resumed run saves them again
+        for r in runs:
+            set_aside_after(os.path.join(r.out, "checkpoints"), resumed_from)
+    run_ckpts = [root_ckpt] if not batched else [
+        Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=keep) for r in runs]
     for r in runs:
         settle_best(r.out, resumed_from)
     bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
     checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts, *(b.ckpt for b in bests)]}.values())
-    with open(os.path.join(out, "config.yaml"), "w") as f:
-        f.write(config_lib.dump(base_cfg))
-    if batched:
-        for r in runs:
-            with open(os.path.join(r.out, "config.yaml"), "w") as f:
-                f.write(config_lib.dump(r.cfg))
     # Every program the loop calls, compiled at once before it starts (after a restore, whose
     # shape check must refuse a mismatched config before any compilation).
     programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
@@ -483,8 +494,7 @@ def _write_summary(r: Run, compile_s: float | None, plot: bool, phases: Sequence
     s = dict(run_summary(r.cfg, r.rows), compile_s=compile_s, xla_flags=os.environ.get("XLA_FLAGS", ""))
     if best is not None:
         s["best"] = best
-    with open(os.path.join(r.out, "summary.json"), "w") as f:
-        json.dump(s, f, indent=2)
+    write_whole(os.path.join(r.out, "summary.json"), json.dumps(s, indent=2))
     if plot:
         _plot_run(r, phases, best)
     return s
@@ -497,23 +507,47 @@ def _plot_run(r: Run, phases: Sequence[str] = (), best: dict | None = None) -> N
                          best={name: best["env_steps"]} if best else None)
 
 
-def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, cfg: config_lib.Config,
-                     plot: bool, phases: Sequence[str] = ()) -> RunResult:
+def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, meta: dict, cfg: config_lib.Config,
+                     plot: bool, phases: Sequence[str] = (), run_actor: Callable[[int], Any] | None = None) -> RunResult:
     """A resume of a run whose latest checkpoint is at or past train.total_env_steps: nothing is
-    compiled and no file is rewritten. Only a summary.json (its compile_s then unknown) or a
-    learning curve that a kill after the last save left unwritten is written now."""
+    compiled or trained. Only what a kill after the last save left undone is done now: a sweep
+    run's actor checkpoint of that step, from the sweep's (run_actor(i): run i's actor); the
+    pruning of checkpoints/ to the run's own train.keep_checkpoints (orbax deletes the oldest
+    only after the next save is on disk) and of best/ to its one best; a summary.json (its
+    compile_s then unknown) and a learning curve. No other file is rewritten."""
     print(f"{out} has already trained to env step {step} (train.total_env_steps={cfg.train.total_env_steps}); "
           f"nothing to do: raise train.total_env_steps (--set train.total_env_steps=N) to train on", file=sys.stderr)
+    keep = config_lib.load(os.path.join(out, "config.yaml")).train.keep_checkpoints  # as it trained: no --set of it
+    folders = [(os.path.join(out, "checkpoints"), None)]
+    if run_actor is not None:
+        folders += [(os.path.join(r.out, "checkpoints"), i) for i, r in enumerate(runs)]
+    for folder, i in folders:
+        ckpt = Checkpointer(folder, max_to_keep=None)
+        try:
+            if i is not None and step not in ckpt.steps():
+                ckpt.save(step, None, run_actor(i), {k: meta[k] for k in ("chunk", "wall_s") if k in meta})
+                ckpt.wait()
+            for old in ckpt.steps()[:-keep]:
+                ckpt.delete(old)
+        finally:
+            ckpt.close()
+    for r in runs:
+        if os.path.isdir(os.path.join(r.out, BEST_DIR)):
+            best = BestActor(r.out, step)
+            try:
+                best.prune(step)
+            finally:
+                best.ckpt.close()
     summaries = []
     for r in runs:
-        path = os.path.join(r.out, "summary.json")
-        if os.path.isfile(path):
-            with open(path) as f:
+        try:
+            with open(os.path.join(r.out, "summary.json")) as f:
                 summaries.append(json.load(f))
-            if plot and not os.path.isfile(os.path.join(r.out, "learning_curve.png")):
-                _plot_run(r, phases, summaries[-1].get("best"))
-        else:
+        except (OSError, ValueError):  # none yet, or cut short by a kill (before it was written whole)
             summaries.append(_write_summary(r, None, plot, phases, read_best(r.out) if cfg.train.keep_best else None))
+            continue
+        if plot and not os.path.isfile(os.path.join(r.out, "learning_curve.png")):
+            _plot_run(r, phases, summaries[-1].get("best"))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
 
 

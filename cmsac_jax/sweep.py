@@ -24,6 +24,7 @@ import numpy as np
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel, sweep_grid
 from cmsac_jax.config import ConfigError
+from cmsac_jax.run_dir import write_whole
 from cmsac_jax.runner import RunResult, abstract_state, score_key, train_runs
 from cmsac_jax.sweep_grid import grid
 from cmsac_jax.training import check_backend
@@ -160,8 +161,7 @@ def _write_if_changed(path: str, text: str) -> bool:
                 return False
     except OSError:
         pass
-    with open(path, "w") as f:
-        f.write(text)
+    write_whole(path, text)
     return True
 
 

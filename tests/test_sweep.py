@@ -1,6 +1,7 @@
 """Sweeps: every grid point in one vmapped program, equal to the same run trained alone."""
 
 import json
+import os
 import re
 
 import jax
@@ -325,6 +326,83 @@ def test_a_resumed_sweep_keeps_each_runs_best_as_of_its_checkpoint(tmp_path, mon
         aside = sorted(p.name.split("-")[0] for p in (run / "best.replaced").iterdir()) \
             if (run / "best.replaced").exists() else []
         assert aside == [str(s) for s in steps if s > 320], (steps, aside)
+
+
+def test_a_sweep_killed_between_its_runs_checkpoints_and_its_own_resumes(sweep_result, tmp_path):
+    """Killed after each run's actor checkpoint of 640 was on disk but before the sweep's own
+    (orbax finishes them in any order): the resume goes on from 320, moves the runs' 640 aside
+    (kept) and saves them again, ending as the unbroken sweep."""
+    import shutil
+
+    cfg, done, full = sweep_result
+    out = tmp_path / "killed"
+    shutil.copytree(done, out)
+    shutil.rmtree(out / "checkpoints" / "640")
+    resumed = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                          progress=False, plot=False)
+    for a, b in zip(jax.tree.leaves(resumed.state), jax.tree.leaves(full.state)):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    for i in range(len(LRS)):
+        run = out / f"run-{i:03d}"
+        assert Checkpointer(str(run / "checkpoints"), read_only=True).steps() == [320, 640]
+        assert [p.name.split("-")[0] for p in (run / "checkpoints.replaced").iterdir()] == ["640"]
+
+
+def test_a_new_runs_folders_have_their_config_before_any_checkpoint_folder(tmp_path, monkeypatch):
+    """A kill between the two would leave a folder that is neither empty nor a run: neither a new
+    run nor --resume would take it."""
+    from cmsac_jax import runner
+
+    opened = []
+
+    class Watched(Checkpointer):
+        def __init__(self, directory, *args, **kwargs):
+            run = os.path.dirname(os.path.normpath(directory))
+            opened.append((run, os.path.isfile(os.path.join(run, "config.yaml"))))
+            super().__init__(directory, *args, **kwargs)
+
+    monkeypatch.setattr(runner, "Checkpointer", Watched)
+    cfg = config_lib.load(None, TINY + ["sweep.seed=[0,1]", "train.total_env_steps=160"])
+    train_sweep(cfg, ToyLiftTilt(), str(tmp_path / "new"), make_trainer, Hyperparams.from_config, progress=False,
+                plot=False)
+    assert len({run for run, _ in opened}) == 3 and all(has_config for _, has_config in opened), opened
+
+
+def test_a_finished_sweeps_resume_does_what_a_kill_after_its_last_save_left_undone(sweep_result, tmp_path):
+    """A kill after the sweep's last checkpoint, before a run's own actor checkpoint of that step
+    and before orbax deleted the oldest steps and the best was pruned: the resume saves that
+    actor from the sweep's checkpoint, keeps the run's own train.keep_checkpoints (not a --set of
+    it) and one best, and trains nothing."""
+    import shutil
+
+    from cmsac_jax.runner import read_best
+
+    cfg, done, full = sweep_result
+    out = tmp_path / "finished"
+    shutil.copytree(done, out)
+    shutil.rmtree(out / "run-001" / "checkpoints" / "640")
+    text = (out / "config.yaml").read_text()
+    assert "keep_checkpoints: 3" in text
+    (out / "config.yaml").write_text(text.replace("keep_checkpoints: 3", "keep_checkpoints: 1"))  # as it trained
+    best = out / "run-002" / "best"
+    (top,) = [p.name for p in best.iterdir()]
+    shutil.copytree(best / top, best / "1")  # an older best, not yet pruned
+    wanted = read_best(str(out / "run-002"))
+    (out / "run-000" / "summary.json").write_text("")  # cut short by a kill, as before it was written whole
+    more = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}", "train.keep_checkpoints=5"])
+    train_sweep(more, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True, progress=False,
+                plot=False)
+    for folder in [out, *(out / f"run-{i:03d}" for i in range(len(LRS)))]:
+        assert Checkpointer(str(folder / "checkpoints"), read_only=True).steps() == [640], folder
+    abstract = jax.tree.map(lambda x: jax.ShapeDtypeStruct(x.shape[1:], x.dtype), full.state)
+    trainer = make_trainer(cfg, ToyLiftTilt())
+    saved, _ = Checkpointer(str(out / "run-001" / "checkpoints"), read_only=True).restore_actor(
+        640, trainer.actor_params(abstract))
+    for a, b in zip(jax.tree.leaves(saved), jax.tree.leaves(trainer.actor_params(jax.tree.map(lambda x: x[1], full.state)))):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    assert sorted(p.name for p in best.iterdir()) == [top] and read_best(str(out / "run-002")) == wanted
+    summary, before = (json.loads((f / "run-000" / "summary.json").read_text()) for f in (out, done))
+    assert summary["best"] == before["best"] and summary["final"] == before["final"] and summary["compile_s"] is None
 
 
 def test_sweep_resume_refuses_a_removed_run_folder_and_finishes_nothing_twice(sweep_result, tmp_path):
