@@ -116,9 +116,16 @@ class Checkpointer:
         """The steps kept. A writing manager's own list is kept by its saves and deletions (read
         from disk when it opened): reading the folder again while a save is in flight would find
         the steps its background thread is still deleting, put them back on that list and delete
-        them twice, or fail on a half-deleted one. A read-only one reads the folder afresh."""
-        if self._read_only:
-            self._manager.reload()
+        them twice, or fail on a half-deleted one. A read-only one reads the folder afresh (again
+        if a step vanished while it read: the run may be training, its old steps being deleted)."""
+        for attempt in range(3) if self._read_only else ():
+            try:
+                self._manager.reload()
+                break
+            except FileNotFoundError:
+                if attempt == 2:
+                    raise
+                time.sleep(0.1)
         return sorted(self._manager.all_steps())
 
     def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:

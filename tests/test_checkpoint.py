@@ -48,6 +48,27 @@ def test_steps_between_background_saves_keep_the_kept_steps(tmp_path, caplog):
     assert not [r for r in caplog.records if "for deletion" in r.getMessage()], "no step deleted twice"
 
 
+def test_a_reader_lists_the_steps_of_a_run_deleting_its_old_ones(tmp_path, monkeypatch):
+    """evaluate.py may read a run that is training: a step deleted while orbax lists the folder
+    (FileNotFoundError) is read again."""
+    ckpt = Checkpointer(str(tmp_path / "checkpoints"))
+    ckpt.save(7, None, {"w": jnp.ones((4, 4))}, {"chunk": 1})
+    ckpt.wait()
+    ckpt.close()
+    reader = Checkpointer(str(tmp_path / "checkpoints"), read_only=True)
+    reload, calls = reader._manager.reload, []
+
+    def vanishing_once():
+        calls.append(True)
+        if len(calls) == 1:
+            raise FileNotFoundError(str(tmp_path / "checkpoints" / "3"))
+        reload()
+
+    monkeypatch.setattr(reader._manager, "reload", vanishing_once)
+    assert reader.steps() == [7] and len(calls) == 2
+    reader.close()
+
+
 def _best_of(run, resumed_step):
     from cmsac_jax.runner import BestActor, settle_best
 
