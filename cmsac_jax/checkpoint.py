@@ -109,8 +109,8 @@ class Checkpointer:
             create=not read_only,
             read_only=read_only,
         )
-        self._manager = ocp.CheckpointManager(self.directory, options=options)
         self._read_only = read_only
+        self._manager = self._reading(lambda: ocp.CheckpointManager(self.directory, options=options))
 
     def steps(self) -> list[int]:
         """The steps kept. A writing manager's own list is kept by its saves and deletions (read
@@ -118,15 +118,20 @@ class Checkpointer:
         the steps its background thread is still deleting, put them back on that list and delete
         them twice, or fail on a half-deleted one. A read-only one reads the folder afresh (again
         if a step vanished while it read: the run may be training, its old steps being deleted)."""
-        for attempt in range(3) if self._read_only else ():
+        if self._read_only:
+            self._reading(self._manager.reload)
+        return sorted(self._manager.all_steps())
+
+    def _reading(self, read: Any) -> Any:
+        """read(), which lists the folder; for a reader, again if a step vanished meanwhile (orbax
+        raises either error): the run may be training, deleting its oldest steps."""
+        for attempt in range(3):
             try:
-                self._manager.reload()
-                break
-            except FileNotFoundError:
-                if attempt == 2:
+                return read()
+            except (FileNotFoundError, NotADirectoryError):
+                if not self._read_only or attempt == 2:
                     raise
                 time.sleep(0.1)
-        return sorted(self._manager.all_steps())
 
     def save(self, step: int, state: Any | None, actor_params: Any, meta: dict) -> None:
         """Starts saving `state` (None: the actor alone, as a sweep's per-run folders do) and the

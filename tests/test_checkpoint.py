@@ -48,25 +48,39 @@ def test_steps_between_background_saves_keep_the_kept_steps(tmp_path, caplog):
     assert not [r for r in caplog.records if "for deletion" in r.getMessage()], "no step deleted twice"
 
 
-def test_a_reader_lists_the_steps_of_a_run_deleting_its_old_ones(tmp_path, monkeypatch):
+def test_a_reader_lists_the_steps_of_a_run_deleting_its_old_ones(tmp_path):
     """evaluate.py may read a run that is training: a step deleted while orbax lists the folder
-    (FileNotFoundError) is read again."""
-    ckpt = Checkpointer(str(tmp_path / "checkpoints"))
-    ckpt.save(7, None, {"w": jnp.ones((4, 4))}, {"chunk": 1})
-    ckpt.wait()
-    ckpt.close()
-    reader = Checkpointer(str(tmp_path / "checkpoints"), read_only=True)
-    reload, calls = reader._manager.reload, []
+    (opening it, or reading it again) is read again, not raised."""
+    import threading
+    import time
 
-    def vanishing_once():
-        calls.append(True)
-        if len(calls) == 1:
-            raise FileNotFoundError(str(tmp_path / "checkpoints" / "3"))
-        reload()
+    directory = str(tmp_path / "checkpoints")
+    writer, done, errors = Checkpointer(directory, max_to_keep=1), threading.Event(), []
 
-    monkeypatch.setattr(reader._manager, "reload", vanishing_once)
-    assert reader.steps() == [7] and len(calls) == 2
-    reader.close()
+    def train():
+        step = 0
+        while not done.is_set():
+            step += 1
+            writer.save(step, None, {"w": jnp.ones((4, 4))}, {"chunk": step})
+        writer.wait()
+
+    thread = threading.Thread(target=train)
+    thread.start()
+    try:
+        opened, t0 = 0, time.time()
+        while time.time() - t0 < 4:
+            try:
+                reader = Checkpointer(directory, read_only=True)
+                reader.steps()
+                reader.close()
+                opened += 1
+            except Exception as e:  # what a reader raised on its own
+                errors.append(repr(e))
+    finally:
+        done.set()
+        thread.join()
+        writer.close()
+    assert opened > 20 and not errors, (opened, errors[:3])
 
 
 def _best_of(run, resumed_step):
