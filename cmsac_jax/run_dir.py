@@ -144,7 +144,8 @@ def prepare_run_dir(out: str, resume: bool) -> None:
     problem = uncreatable(out)
     if problem:
         raise RunError(f"--out {out}: {problem}; choose another folder with --out")
-    if os.path.isdir(out) and os.listdir(out):
+    # what a kill left while a new run wrote its first file (write_whole) holds nothing to lose
+    if os.path.isdir(out) and set(os.listdir(out)) - {"config.yaml.tmp"}:
         sweep = sweep_of(out)
         if sweep is not None:  # a sweep's run resumes only with its sweep
             fix = f"it is part of the sweep {sweep} (continue it with --out {sweep} --resume), or choose another folder with --out"

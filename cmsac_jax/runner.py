@@ -382,6 +382,8 @@ def train_runs(
             set_aside_after(os.path.join(r.out, "checkpoints"), resumed_from)
     run_ckpts = [root_ckpt] if not batched else [
         Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=keep) for r in runs]
+    if batched and restored is not None:
+        save_missing_actors(run_ckpts, resumed_from, lambda i: unstack(actor_params(state), i), meta)
     for r in runs:
         settle_best(r.out, resumed_from)
     bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
@@ -518,20 +520,22 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, meta:
     print(f"{out} has already trained to env step {step} (train.total_env_steps={cfg.train.total_env_steps}); "
           f"nothing to do: raise train.total_env_steps (--set train.total_env_steps=N) to train on", file=sys.stderr)
     keep = config_lib.load(os.path.join(out, "config.yaml")).train.keep_checkpoints  # as it trained: no --set of it
-    folders = [(os.path.join(out, "checkpoints"), None)]
-    if run_actor is not None:
-        folders += [(os.path.join(r.out, "checkpoints"), i) for i, r in enumerate(runs)]
-    for folder, i in folders:
-        ckpt = Checkpointer(folder, max_to_keep=None)
-        try:
-            if i is not None and step not in ckpt.steps():
-                ckpt.save(step, None, run_actor(i), {k: meta[k] for k in ("chunk", "wall_s") if k in meta})
-                ckpt.wait()
+    ckpts = [Checkpointer(os.path.join(out, "checkpoints"), max_to_keep=None)]
+    try:
+        if run_actor is not None:
+            for r in runs:  # a run's own steps after the sweep's last (a lowered total): not its run
+                set_aside_after(os.path.join(r.out, "checkpoints"), step)
+            ckpts += [Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=None) for r in runs]
+            save_missing_actors(ckpts[1:], step, run_actor, meta)
+        for ckpt in ckpts:
+            ckpt.wait()
             for old in ckpt.steps()[:-keep]:
                 ckpt.delete(old)
-        finally:
+    finally:
+        for ckpt in ckpts:
             ckpt.close()
     for r in runs:
+        settle_best(r.out, step)  # as a resume that trains on: an unreadable best is moved aside
         if os.path.isdir(os.path.join(r.out, BEST_DIR)):
             best = BestActor(r.out, step)
             try:
@@ -549,6 +553,15 @@ def _already_trained(out: str, runs: Sequence[Run], state: Any, step: int, meta:
         if plot and not os.path.isfile(os.path.join(r.out, "learning_curve.png")):
             _plot_run(r, phases, summaries[-1].get("best"))
     return RunResult(out=out, runs=runs, summary=summaries[0], state=state)
+
+
+def save_missing_actors(run_ckpts: Sequence[Checkpointer], step: int, actor_of: Callable[[int], Any],
+                        meta: dict) -> None:
+    """Saves each sweep run's own actor checkpoint of `step` that a kill kept from the disk, from
+    the sweep's checkpoint of it (actor_of(i): run i's actor; meta: that checkpoint's)."""
+    for i, ckpt in enumerate(run_ckpts):
+        if step not in ckpt.steps():
+            ckpt.save(step, None, actor_of(i), {k: meta[k] for k in ("chunk", "wall_s") if k in meta})
 
 
 @contextlib.contextmanager

@@ -124,9 +124,11 @@ def train_sweep(cfg, env, out, make_trainer, hyperparams_from_config, resume=Fal
     for base, idx, program_out in programs:
         if several:  # its compile lines follow
             print(f"{program_out}: {len(idx)} runs of {base.algo.name} in one program", file=sys.stderr)
+        # a program's folder is a run once it holds its config.yaml (written before anything else)
+        started = not several or os.path.isfile(os.path.join(program_out, "config.yaml"))
         result = train_runs(
             base, [points[i][1] for i in idx], env, program_out, [run_outs[i] for i in idx], make_trainer,
-            hyperparams_from_config, batched=True, resume=resume and (not several or os.path.isdir(program_out)),
+            hyperparams_from_config, batched=True, resume=resume and started,
             aliases=aliases, progress=progress, plot=plot, on_train=write_root if several and resume else None,
         )
         for i, r in zip(idx, result.runs):

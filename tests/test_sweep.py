@@ -331,13 +331,15 @@ def test_a_resumed_sweep_keeps_each_runs_best_as_of_its_checkpoint(tmp_path, mon
 def test_a_sweep_killed_between_its_runs_checkpoints_and_its_own_resumes(sweep_result, tmp_path):
     """Killed after each run's actor checkpoint of 640 was on disk but before the sweep's own
     (orbax finishes them in any order): the resume goes on from 320, moves the runs' 640 aside
-    (kept) and saves them again, ending as the unbroken sweep."""
+    (kept) and saves them again, ending as the unbroken sweep. A run's own 320 that never came
+    to disk is saved from the sweep's."""
     import shutil
 
     cfg, done, full = sweep_result
     out = tmp_path / "killed"
     shutil.copytree(done, out)
     shutil.rmtree(out / "checkpoints" / "640")
+    shutil.rmtree(out / "run-001" / "checkpoints" / "320")
     resumed = train_sweep(cfg, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
                           progress=False, plot=False)
     for a, b in zip(jax.tree.leaves(resumed.state), jax.tree.leaves(full.state)):
@@ -346,6 +348,26 @@ def test_a_sweep_killed_between_its_runs_checkpoints_and_its_own_resumes(sweep_r
         run = out / f"run-{i:03d}"
         assert Checkpointer(str(run / "checkpoints"), read_only=True).steps() == [320, 640]
         assert [p.name.split("-")[0] for p in (run / "checkpoints.replaced").iterdir()] == ["640"]
+
+
+def test_a_resume_to_a_lowered_total_sets_aside_the_runs_steps_after_the_sweeps(sweep_result, tmp_path):
+    """The sweep's last checkpoint is 320 (its 640 never came to disk) and the resume asks for 320
+    steps in all: nothing trains, and each run's own 640, which no sweep checkpoint matches, is
+    moved aside (kept) instead of being evaluated as the run's latest."""
+    import shutil
+
+    _, done, _ = sweep_result
+    out = tmp_path / "lowered"
+    shutil.copytree(done, out)
+    shutil.rmtree(out / "checkpoints" / "640")
+    shorter = config_lib.load(None, TINY + [f"sweep.algo.actor_lr={LRS}", "train.total_env_steps=320"])
+    train_sweep(shorter, ToyLiftTilt(), str(out), make_trainer, Hyperparams.from_config, resume=True,
+                progress=False, plot=False)
+    for i in range(len(LRS)):
+        run = out / f"run-{i:03d}"
+        assert Checkpointer(str(run / "checkpoints"), read_only=True).steps() == [320]
+        assert [p.name.split("-")[0] for p in (run / "checkpoints.replaced").iterdir()] == ["640"]
+        assert all(int(p.name) <= 320 for p in (run / "best").iterdir())
 
 
 def test_a_new_runs_folders_have_their_config_before_any_checkpoint_folder(tmp_path, monkeypatch):

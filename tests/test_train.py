@@ -268,6 +268,8 @@ def test_run_folders_are_refused_or_taken_as_they_are(tmp_path):
 
     (tmp_path / "empty").mkdir()
     prepare_run_dir(str(tmp_path / "empty"), resume=False)
+    (tmp_path / "empty" / "config.yaml.tmp").write_text("tr")  # a kill while a new run wrote its first file
+    prepare_run_dir(str(tmp_path / "empty"), resume=False)
     (tmp_path / "file").write_text("x")
     for resume in (False, True):
         with pytest.raises(RunError, match="is a file"):
