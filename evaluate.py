@@ -246,9 +246,8 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
 
     import envs
     from cmsac_jax.checkpoint import Checkpointer
-    from cmsac_jax.training import Hyperparams, make_trainer
-
     from cmsac_jax.run_dir import BEST_DIR
+    from cmsac_jax.training import Hyperparams, make_trainer
 
     cfg = read_run_config(path, drop_sweep=True)
     best = step == "best"

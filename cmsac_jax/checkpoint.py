@@ -26,7 +26,7 @@ import os
 import shutil
 import sys
 import time
-from typing import Any
+from typing import Any, Sequence
 
 import jax
 import numpy as np
@@ -93,6 +93,16 @@ def signature_mismatch(saved: list, expected: list) -> str | None:
         return None
     more = f"\n  ... and {len(lines) - 8} more" if len(lines) > 8 else ""
     return "\n".join(lines[:8]) + more
+
+
+def move_aside(directory: str, steps: Sequence[int], why: str) -> str:
+    """Moves these step folders of `directory` to `<directory>.<why>/` (kept, never deleted; each
+    named `<step>-<unix time>`, so that a step moved aside twice keeps both); returns that folder."""
+    aside = directory.rstrip("/") + "." + why
+    os.makedirs(aside, exist_ok=True)
+    for step in steps:
+        shutil.move(os.path.join(directory, str(step)), os.path.join(aside, f"{step}-{int(time.time())}"))
+    return aside
 
 
 class Checkpointer:
@@ -207,10 +217,7 @@ class Checkpointer:
                 damaged.append(step)
                 continue
             if damaged:
-                aside = self.directory.rstrip("/") + ".damaged"
-                os.makedirs(aside, exist_ok=True)
-                for d in damaged:
-                    shutil.move(os.path.join(self.directory, str(d)), os.path.join(aside, f"{d}-{int(time.time())}"))
+                aside = move_aside(self.directory, damaged, "damaged")
                 print(f"moved damaged step(s) {damaged} to {aside}", file=sys.stderr)
                 self._manager.reload()
             return restored

@@ -20,7 +20,6 @@ import json
 import math
 import os
 import re
-import shutil
 import signal
 import sys
 import threading
@@ -34,7 +33,7 @@ import numpy as np
 from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
-from cmsac_jax.checkpoint import Checkpointer
+from cmsac_jax.checkpoint import Checkpointer, move_aside
 from cmsac_jax.run_dir import (BEST_DIR, CheckpointError, RunError, check_resume_config, num_chunks,
                                prepare_run_dir, steps_per_chunk, write_whole)
 from cmsac_jax.training import check_backend
@@ -98,10 +97,7 @@ def set_aside_after(directory: str, resumed_step: int) -> None:
     finally:
         reader.close()
     if aside:
-        replaced = directory.rstrip("/") + ".replaced"
-        os.makedirs(replaced, exist_ok=True)
-        for step in aside:
-            shutil.move(os.path.join(directory, str(step)), os.path.join(replaced, f"{step}-{int(time.time())}"))
+        replaced = move_aside(directory, aside, "replaced")
         print(f"moved {directory} step(s) {aside} aside to {replaced}: saved after the checkpoint the run "
               f"resumes from (env step {resumed_step}), or unreadable", file=sys.stderr)
 
@@ -360,8 +356,9 @@ def train_runs(
     if restored is not None:
         if start_chunk >= num_chunks(base_cfg):
             root_ckpt.close()
+            actors = actor_params(state) if batched else None
             return _already_trained(out, runs, state, step, meta, base_cfg, plot, phases,
-                                    (lambda i: unstack(actor_params(state), i)) if batched else None)
+                                    (lambda i: unstack(actors, i)) if batched else None)
         print(f"resuming {out} from env step {step}", file=sys.stderr)
     elif resume:
         print(f"{out} has no checkpoint yet (stopped before its first save): training from the start",
@@ -383,7 +380,8 @@ def train_runs(
     run_ckpts = [root_ckpt] if not batched else [
         Checkpointer(os.path.join(r.out, "checkpoints"), max_to_keep=keep) for r in runs]
     if batched and restored is not None:
-        save_missing_actors(run_ckpts, resumed_from, lambda i: unstack(actor_params(state), i), meta)
+        actors = actor_params(state)
+        save_missing_actors(run_ckpts, resumed_from, lambda i: unstack(actors, i), meta)
     for r in runs:
         settle_best(r.out, resumed_from)
     bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
