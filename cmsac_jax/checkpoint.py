@@ -49,6 +49,56 @@ class _OrbaxNoise(logging.Filter):
 logging.getLogger("absl").addFilter(_OrbaxNoise())
 
 
+def _aborted_read_noise(previous):
+    """A `sys.unraisablehook` that drops what a failed restore leaves behind and passes the rest on.
+
+    When one array of a damaged step fails to read, orbax's event loop ends with that error while
+    tensorstore's other reads are still in flight; each of them, finishing later on its own
+    thread, tries to wake the closed loop and prints `RuntimeError: Event loop is closed` (over a
+    hundred tracebacks for one smoke checkpoint, written across the lines train.py prints about
+    the damage). The error itself has already been raised and reported."""
+
+    def hook(unraisable) -> None:
+        late_wake = (unraisable.exc_type is RuntimeError and str(unraisable.exc_value) == "Event loop is closed"
+                     and "call_soon_threadsafe" in _function_names(unraisable.exc_traceback))
+        if not late_wake:
+            previous(unraisable)
+
+    hook.quiets_aborted_reads = True
+    return hook
+
+
+def _function_names(tb) -> list[str]:
+    names = []
+    while tb is not None:
+        names.append(tb.tb_frame.f_code.co_name)
+        tb = tb.tb_next
+    return names
+
+
+class _AbandonedOrbaxRead(logging.Filter):
+    """Drops asyncio's "exception was never retrieved" for a read of a damaged step (an orbax
+    coroutine's or a tensorstore future's) that failed after another read of the step had already
+    ended the restore with its own error."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        if "exception was never retrieved" not in record.getMessage() or not record.exc_info:
+            return True
+        _, error, tb = record.exc_info
+        if "tensorstore_spec" in str(error):
+            return False
+        while tb is not None:
+            if f"{os.sep}orbax{os.sep}" in tb.tb_frame.f_code.co_filename:
+                return False
+            tb = tb.tb_next
+        return True
+
+
+if not getattr(sys.unraisablehook, "quiets_aborted_reads", False):
+    sys.unraisablehook = _aborted_read_noise(sys.unraisablehook)
+logging.getLogger("asyncio").addFilter(_AbandonedOrbaxRead())
+
+
 def _flat(tree: Any) -> dict:
     """The non-empty leaves as {"00000": leaf, ...} in flatten order.
 

@@ -167,6 +167,9 @@ def test_resume_skips_a_damaged_checkpoint(killed_and_resumed):
     assert re.search(r"checkpoint step 1200 in .* is damaged", proc.stderr), proc.stderr
     assert "moved damaged step(s) [1200]" in proc.stderr
     assert re.search(r"^resuming .* from env step 800$", proc.stderr, re.M), proc.stderr
+    # the reads still in flight when orbax gave up on the step print nothing (they used to print
+    # over a hundred tracebacks, across these lines)
+    assert "Traceback" not in proc.stderr and "Event loop is closed" not in proc.stderr, proc.stderr
 
 
 def test_resume_of_a_finished_run_compiles_and_rewrites_nothing(smoke_run, tmp_path):
