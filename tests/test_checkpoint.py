@@ -136,3 +136,31 @@ def test_a_resume_finds_the_best_as_of_its_checkpoint(tmp_path, capsys):
     late.ckpt.close()
     assert read_best(str(tmp_path)) == {"env_steps": 4400, "metric": "eval/target_reward", "value": 0.1,
                                         "since_env_steps": 4000}
+
+
+def test_only_the_late_wakes_of_an_aborted_read_are_dropped():
+    """The unraisable-exception filter drops a closed event loop's `call_soon_threadsafe` error
+    (tensorstore's reads still in flight when a damaged step's restore gave up) and passes every
+    other unraisable error on to the hook before it."""
+    import asyncio
+    import types
+
+    from cmsac_jax.checkpoint import _aborted_read_noise
+
+    loop = asyncio.new_event_loop()
+    loop.close()
+    try:
+        loop.call_soon_threadsafe(lambda: None)
+    except RuntimeError as e:
+        late_wake = e
+    try:
+        raise RuntimeError("Event loop is closed")  # the same words, from elsewhere
+    except RuntimeError as e:
+        elsewhere = e
+    passed_on = []
+    hook = _aborted_read_noise(passed_on.append)
+    unraisable = [types.SimpleNamespace(exc_type=type(e), exc_value=e, exc_traceback=e.__traceback__, object=None)
+                  for e in (late_wake, elsewhere, ValueError("a real problem"))]
+    for u in unraisable:
+        hook(u)
+    assert passed_on == unraisable[1:]
