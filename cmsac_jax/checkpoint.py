@@ -276,4 +276,10 @@ class Checkpointer:
         return None
 
     def close(self) -> None:
+        # A writing manager starts removing what a killed save left behind as it opens, and orbax's
+        # close does not wait for that: closed at once (a resume that has nothing to train), its
+        # thread then failed at exit with "cannot schedule new futures after shutdown".
+        await_cleanup = getattr(self._manager, "_maybe_await_cleanup_tmp_directory", None)
+        if await_cleanup is not None:
+            await_cleanup()
         self._manager.close()

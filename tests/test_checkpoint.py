@@ -1,6 +1,8 @@
 """Checkpointer.save no longer needs the device buffers once it returns (its files are written in
 the background)."""
 
+import os
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -164,3 +166,23 @@ def test_only_the_late_wakes_of_an_aborted_read_are_dropped():
     for u in unraisable:
         hook(u)
     assert passed_on == unraisable[1:]
+
+
+def test_a_writer_closed_at_once_removes_a_killed_saves_leftovers(tmp_path):
+    """A writing Checkpointer removes a killed save's temporary folders in the background as it
+    opens; closed right after, as a resume with nothing to train does, and the process then ending,
+    it must have finished that, not left the thread to fail at exit ("cannot schedule new futures
+    after shutdown", with a traceback) and the folders behind."""
+    import subprocess
+    import sys
+
+    directory = tmp_path / "checkpoints"
+    for i in range(30):
+        leftover = directory / f"{i}.orbax-checkpoint-tmp-{1000 + i}" / "state"
+        leftover.mkdir(parents=True)
+        for j in range(20):
+            (leftover / f"part{j}").write_text("x" * 1000)
+    code = f"from cmsac_jax.checkpoint import Checkpointer; Checkpointer({str(directory)!r}, max_to_keep=None).close()"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+    assert os.listdir(directory) == []
