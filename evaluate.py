@@ -21,7 +21,7 @@ import os
 import shutil
 import sys
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -487,13 +487,15 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     members = {}  # legend name -> its runs: each run alone, or each group's runs together
     for name in runs:
         members.setdefault(group_of.get(name, name), []).append(name)
+    # one colour per run or group in every figure, as the learning curves give them (in run order)
+    colors = {label: f"C{i % 10}" for i, label in enumerate(members)}
     trajs = list(next(iter(runs.values()))["trajectories"])
     fig, axes = plt.subplots(1, len(trajs), figsize=(4 * len(trajs), 3.2), squeeze=False)
     bins = np.linspace(0, 1, 21)
     for ax, t in zip(axes[0], trajs):
         for label, names in members.items():  # a group's episodes pooled, counted per run
             ratios = np.concatenate([runs[n]["trajectories"][t]["on_target_ratio"] for n in names])
-            ax.hist(ratios, bins=bins, weights=np.full(len(ratios), 1 / len(names)), alpha=0.55,
+            ax.hist(ratios, bins=bins, weights=np.full(len(ratios), 1 / len(names)), alpha=0.55, color=colors[label],
                     label=label if len(names) == 1 else f"{label} ({len(names)} runs)")
         ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
         ax.set_xlabel("on-target ratio")
@@ -506,17 +508,17 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     if any(r["robustness"] for r in runs.values()):
         fig, ax = plt.subplots(figsize=(5, 3.4))
-        for i, (label, names) in enumerate(members.items()):
+        for label, names in members.items():
             for j, name in enumerate(names):
                 r = runs[name]
                 m = np.array([e["magnitude"] for e in r["robustness"]])
                 mu = np.array([e["target_reward_mean"] for e in r["robustness"]])
                 sd = np.array([e["target_reward_std"] for e in r["robustness"]])
                 if len(names) == 1:  # a run alone: its mean and its band of one std over episodes
-                    ax.plot(m, mu, marker="o", color=f"C{i % 10}", label=f"{name} ({r['trained_on']})")
-                    ax.fill_between(m, mu - sd, mu + sd, color=f"C{i % 10}", alpha=0.2)
+                    ax.plot(m, mu, marker="o", color=colors[label], label=f"{name} ({r['trained_on']})")
+                    ax.fill_between(m, mu - sd, mu + sd, color=colors[label], alpha=0.2)
                 else:  # a group's runs: one thin line each, in the group's colour (over_seeds.png has its mean)
-                    ax.plot(m, mu, marker="o", ms=3, lw=0.9, alpha=0.75, color=f"C{i % 10}",
+                    ax.plot(m, mu, marker="o", ms=3, lw=0.9, alpha=0.75, color=colors[label],
                             label=f"{label} ({len(names)} runs, {r['trained_on']})" if j == 0 else "_nolegend_")
         ax.set_xlabel("disturbance magnitude (N, std of the anchor force)")
         ax.set_ylabel("normalized target reward")
@@ -532,7 +534,8 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     if result.get("over_seeds"):
         mags = [e["magnitude"] for e in next(iter(runs.values()))["robustness"]]
-        files.append(plot_over_seeds(result["over_seeds"], trajs, mags, os.path.join(out, "over_seeds.png")))
+        files.append(plot_over_seeds(result["over_seeds"], trajs, mags, os.path.join(out, "over_seeds.png"),
+                                     [colors[group_of.get(g["runs"][0], g["runs"][0])] for g in result["over_seeds"]]))
 
     if any(metrics.values()):
         files.append(os.path.join(out, "learning_curves.png"))
@@ -542,26 +545,28 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     return files
 
 
-def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[float], path: str) -> str:
+def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[float], path: str,
+                    colors: Sequence[str] | None = None) -> str:
     """Each group's target reward per path (bars: mean, whiskers: sample std over seeds) and
-    under disturbance (mean, band: sample std)."""
+    under disturbance (mean, band: sample std); colors: one per group (the other figures')."""
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2 if mags else 1, figsize=(10 if mags else 5, 3.6), squeeze=False)
     bars, curves = axes[0][0], axes[0][-1]  # without magnitudes (--disturbance ''), the bars alone
     width = 0.8 / len(groups)
     for i, g in enumerate(groups):
+        color = colors[i] if colors else f"C{i % 10}"
         keys = [f"{t}/target_reward" for t in trajectories]
         mean = [g["mean"][k] for k in keys]
         std = [g["std"][k] or 0.0 for k in keys]
         bars.bar(np.arange(len(keys)) + (i - (len(groups) - 1) / 2) * width, mean, width, yerr=std, capsize=3,
-                 label=f"{_group_label(g)} ({len(g['seeds'])} seeds)")
+                 color=color, label=f"{_group_label(g)} ({len(g['seeds'])} seeds)")
         if mags:
             m = np.array(sorted(mags))
             mu = np.array([g["mean"][_kicked(x)] for x in m])
             sd = np.array([g["std"][_kicked(x)] or 0.0 for x in m])
-            curves.plot(m, mu, marker="o", label=_group_label(g))
-            curves.fill_between(m, mu - sd, mu + sd, alpha=0.2)
+            curves.plot(m, mu, marker="o", color=color, label=_group_label(g))
+            curves.fill_between(m, mu - sd, mu + sd, color=color, alpha=0.2)
     bars.set_xticks(np.arange(len(trajectories)), trajectories)
     bars.set_ylabel("normalized target reward")
     bars.set_title("per path, over seeds", fontsize=9)

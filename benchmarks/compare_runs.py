@@ -144,6 +144,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import EngFormatter, MaxNLocator
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
     threshold, said = None, set()
@@ -155,15 +156,17 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
         label = name if len(group) == 1 else f"{name} ({len(group)} runs)"
         for ax, rows, xk, yk in panels:
             x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk], said)
-            line, = ax.plot(x / 1e6, y.mean(axis=0), label=label)
+            line, = ax.plot(x, y.mean(axis=0), marker="o" if len(x) == 1 else None, label=label)
             if len(group) > 1:
-                ax.fill_between(x / 1e6, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
+                ax.fill_between(x, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
         threshold = group[0][-1].get("threshold/phase0", threshold)
     if threshold is not None:
         axes[2].axhline(threshold, color="k", ls="--", lw=1, label="d (r0 threshold)")
     for ax, t in zip(axes, ["eval lift reward (normalized)", "eval target reward (normalized)", "J_lift estimate"]):
         ax.set_title(t)
-        ax.set_xlabel("env steps (M)")
+        ax.set_xlabel("env steps")
+        ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 250k, 22.5M, for a smoke run as for a paper one
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
         ax.grid(alpha=0.3)
     axes[2].legend(fontsize=8)
     fig.suptitle(title)

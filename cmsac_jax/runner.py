@@ -630,9 +630,11 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     (eval/<variant>/..., train.eval_trajectories) get a fourth panel: the last phase's return
     on each variant, against the env trained on (dashed; trained_on names each run's path).
 
+    Several runs: each run gets one colour in every panel (in run order, as evaluate.py's other
+    figures), the phases (or paths) told apart by line style, the thresholds grey dots.
     groups: {run: group}, e.g. a sweep's setting over its seeds. When some runs share a group,
-    each group gets one colour and its runs thin lines, the phases (or paths) told apart by line
-    style, with one legend entry per group and phase: a sweep of many runs stays readable.
+    each group gets one colour and its runs thin lines, with one legend entry per group and
+    phase: a sweep of many runs stays readable.
 
     best: {run: env step} of the evaluation whose actor the run keeps in best/, marked by a
     dotted vertical line on the eval returns."""
@@ -640,6 +642,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import EngFormatter, MaxNLocator
 
     panels = [
         ("eval/return_phase", "normalized eval return per phase (sum r / T)"),
@@ -653,22 +656,26 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
 
     group_of = {name: (groups or {}).get(name, name) for name in runs}
     grouped = len(set(group_of.values())) < len(runs)
+    several = len(runs) > 1  # each run (or group) one colour, the same in every panel
     colors = {g: f"C{i % 10}" for i, g in enumerate(dict.fromkeys(group_of.values()))}
     labelled = set()
 
     def draw(ax, name: str, x, y, what: str, style: str):
         """One run's line: its own colour and label, or (grouped) its group's colour, thin, and
-        the group's label on the first of its lines for `what` only."""
+        the group's label on the first of its lines for `what` only. A line of one point (a
+        single evaluation) gets a marker, without which it would not show."""
+        marker = dict(marker="o", ms=4) if len(x) == 1 else {}
         if not grouped:
-            return ax.plot(x, y, ls=style, label=f"{name}: {what}" if len(runs) > 1 else what)[0]
+            color = dict(color=colors[name]) if several else {}
+            return ax.plot(x, y, ls=style, label=f"{name}: {what}" if several else what, **color, **marker)[0]
         key = (id(ax), group_of[name], what)
         label = "_nolegend_" if key in labelled else f"{group_of[name]}: {what}"
         labelled.add(key)
-        return ax.plot(x, y, ls=style, color=colors[group_of[name]], lw=0.9, alpha=0.75, label=label)[0]
+        return ax.plot(x, y, ls=style, color=colors[group_of[name]], lw=0.9, alpha=0.75, label=label, **marker)[0]
 
-    styles = ("-", "--", ":", "-.")  # grouped: a phase's line style
-    variant_styles = ("-", ":", "-.")  # grouped: a variant's, beside the dashed path trained on
-    threshold_style = dict(ls=":", color="0.3", lw=1.5) if grouped else dict(ls="--", lw=0.8)
+    styles = ("-", "--", ":", "-.")  # several runs: a phase's line style
+    variant_styles = ("-", ":", "-.")  # several runs: a variant's, beside the dashed path trained on
+    threshold_style = dict(ls=":", color="0.3", lw=1.5) if several else dict(ls="--", lw=0.8)
 
     # evaluation variants besides the training env (train.eval_trajectories: eval/<path>/...): the
     # last phase's return on each, the training env's own first (dashed)
@@ -692,7 +699,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 path_name = (trained_on or {}).get(name)
                 own = f"{path_name} (trained on)" if path_name else "trained on"
                 lines = [(own, f"eval/return_phase{last}", "--")] * bool(found)
-                others = [(v, f"eval/{v}/return_phase{last}", variant_styles[j % 3] if grouped else "-")
+                others = [(v, f"eval/{v}/return_phase{last}", variant_styles[j % 3] if several else "-")
                           for j, v in enumerate(found)]
                 for what, k, ls in lines + others:
                     pts = points(rows, k)
@@ -708,7 +715,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 x, y = zip(*pts)
                 phase = k.split("/")[-1]
                 what, i = phase_text(phase)
-                line = draw(ax, name, x, y, what, styles[i % len(styles)] if grouped else "-")
+                line = draw(ax, name, x, y, what, styles[i % len(styles)] if several else "-")
                 if prefix == "J/phase":
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
@@ -717,8 +724,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
             for name, step in (best or {}).items():
                 what = "best/" if len(runs) == 1 else f"{name}: best/"
                 ax.axvline(step, ls=":", lw=1, color="0.45", label=f"{what} (env step {step:,})")
-        ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if grouped else title, fontsize=9)
+        ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if several else title, fontsize=9)
         ax.set_xlabel("env steps")
+        ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 120k, 1.5M: whole counts ran into each other
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
         handles = ax.get_legend_handles_labels()[0]
         if len(handles) > 4:  # several runs: below the panel, where it hides no curve
             ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=2)

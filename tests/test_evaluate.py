@@ -429,3 +429,59 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, mon
     assert [t.get_text() for t in panel.get_legend().get_texts()] == [
         "alone: phase 0 (lift)", "alone: phase 1 (target)", "seeds: phase 0 (lift)", "seeds: phase 1 (target)"]
     assert len(panel.lines) == 6 and len({line.get_color() for line in panel.lines}) == 2
+
+
+def test_a_group_keeps_one_colour_in_every_figure(tmp_path, monkeypatch):
+    """over_seeds lists a sweep's groups best first, the other figures in run order: a group's
+    colour must be the same in all of them (msac was blue in over_seeds.png, orange elsewhere)."""
+    import matplotlib.colors
+    import matplotlib.figure
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    entry = lambda reward: {"trajectories": {"ellipse": {"on_target_ratio": [reward, reward]}}, "trained_on": "ellipse",
+                            "robustness": [{"magnitude": m, "target_reward_mean": reward, "target_reward_std": 0.1}
+                                           for m in (0.0, 5.0)]}
+    runs = {f"algos/run-00{i}": entry(0.3 + 0.2 * i) for i in range(4)}  # cmsac seeds 0, 1; msac seeds 0, 1
+    group = lambda name, members, reward: {
+        "sweep": "algos", "settings": {"algo.name": name}, "seeds": [0, 1], "runs": members,
+        "mean": {"ellipse/target_reward": reward, "disturbance 0.0/target_reward": reward,
+                 "disturbance 5.0/target_reward": reward},
+        "std": {"ellipse/target_reward": 0.1, "disturbance 0.0/target_reward": 0.1, "disturbance 5.0/target_reward": 0.1}}
+    result = {"runs": runs, "over_seeds": [group("msac", ["algos/run-002", "algos/run-003"], 0.8),  # best first
+                                           group("cmsac", ["algos/run-000", "algos/run-001"], 0.4)]}
+    metrics = {n: [{"env_steps": s, "eval/return_phase0": s, "eval/env_steps": s} for s in (1, 2)] for n in runs}
+    evaluate.plot_results(result, metrics, str(tmp_path))
+    hist, robustness, (bars, curves), curves_panel = (figures[0].axes[0], figures[1].axes[0], figures[2].axes,
+                                                     figures[3].axes[0])
+    hex_of = lambda c: matplotlib.colors.to_hex(c)
+    seen = {
+        "hist": [hex_of(hist.patches[0].get_facecolor()), hex_of(hist.patches[20].get_facecolor())],
+        "robustness": [hex_of(robustness.lines[0].get_color()), hex_of(robustness.lines[2].get_color())],
+        "over_seeds bars": [hex_of(bars.patches[1].get_facecolor()), hex_of(bars.patches[0].get_facecolor())],
+        "over_seeds curves": [hex_of(curves.lines[1].get_color()), hex_of(curves.lines[0].get_color())],
+        "learning curves": [hex_of(curves_panel.lines[0].get_color()), hex_of(curves_panel.lines[2].get_color())],
+    }  # each: [cmsac's, msac's]
+    assert len({tuple(v) for v in seen.values()}) == 1 and len(set(seen["hist"])) == 2, seen
+
+
+def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, monkeypatch):
+    import matplotlib.figure
+
+    from cmsac_jax.runner import plot_learning_curves
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    rows = [{"env_steps": s, "eval/return_phase0": 0.1 * s, "eval/return_phase1": 0.2 * s,
+             "eval/square/return_phase1": 0.05 * s} for s in (1, 2)]
+    once = [dict(rows[0]), {"env_steps": 2, "eval/return_phase0": 0.3, "eval/return_phase1": 0.1,
+                            "eval/square/return_phase1": 0.2, "eval/triangle/return_phase1": 0.4}]
+    plot_learning_curves({"a": rows, "b": once}, str(tmp_path / "c.png"), ("lift", "target"))
+    returns, variants = figures[0].axes[0], figures[0].axes[-1]
+    color = lambda ax, label: {line.get_label(): line.get_color() for line in ax.lines}[label]
+    for run in ("a", "b"):  # a run's colour is the same for both phases and in both panels
+        assert color(returns, f"{run}: phase 0 (lift)") == color(returns, f"{run}: phase 1 (target)") \
+               == color(variants, f"{run}: square")
+    assert color(returns, "a: phase 0 (lift)") != color(returns, "b: phase 0 (lift)")
+    triangle = next(line for line in variants.lines if line.get_label() == "b: triangle")
+    assert len(triangle.get_xdata()) == 1 and triangle.get_marker() == "o", "one point: drawn as a marker"
