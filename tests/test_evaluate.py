@@ -485,3 +485,26 @@ def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, m
     assert color(returns, "a: phase 0 (lift)") != color(returns, "b: phase 0 (lift)")
     triangle = next(line for line in variants.lines if line.get_label() == "b: triangle")
     assert len(triangle.get_xdata()) == 1 and triangle.get_marker() == "o", "one point: drawn as a marker"
+
+
+def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
+    """`timeout`, `kill` and schedulers send SIGTERM: it must raise KeyboardInterrupt, whose path
+    removes the incomplete folder (Python's default ended the process and left it, refusing the
+    same command after)."""
+    import signal
+    import time
+
+    def evaluating(out, *_):  # a SIGTERM arrives mid-evaluation, after a file is written
+        (tmp_path / "eval" / "eval.json").write_text("{")
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(5)
+
+    monkeypatch.setattr(evaluate, "_evaluate_into", evaluating)
+    outer = signal.getsignal(signal.SIGTERM)
+    try:
+        evaluate.stop_on_sigterm()
+        with pytest.raises(KeyboardInterrupt):
+            evaluate.run_evaluation([], ["ellipse"], [], 1, str(tmp_path / "eval"), None, progress=False)
+    finally:
+        signal.signal(signal.SIGTERM, outer)
+    assert not (tmp_path / "eval").exists()
