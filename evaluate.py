@@ -286,6 +286,21 @@ def load_run(path: str, step: int | None, name: str) -> LoadedRun:
                      best={"metric": meta["metric"], "value": meta["value"]} if best else None)
 
 
+def say_steps(runs: list[LoadedRun], best: bool) -> None:
+    """Which step each run is evaluated at (the terminal said it nowhere: only eval.md did), in one
+    line for runs at one step; and which runs have no summary.json, i.e. may still be training."""
+    what = "best/ actor" if best else "checkpoint"
+    if len(runs) > 3 and len({r.step for r in runs}) == 1:
+        print(f"evaluating the {len(runs)} runs' {what}s of env step {runs[0].step:,}", file=sys.stderr)
+    else:
+        for r in runs:
+            print(f"evaluating {r.name}: its {what} of env step {r.step:,}", file=sys.stderr)
+    for r in runs:
+        if not os.path.isfile(os.path.join(r.path, "summary.json")):
+            print(f"note: {r.name} has no summary.json: it may still be training (to env step "
+                  f"{r.cfg.train.total_env_steps:,}), and a later checkpoint may score differently", file=sys.stderr)
+
+
 def _saved_steps(path: str, best: bool = False) -> list[int]:
     """The finished steps of a run folder's checkpoints/ (best/ with `best`), without opening them:
     orbax names a step's folder by its env step, and one being written has a suffix."""
@@ -654,10 +669,19 @@ def main(argv=None) -> int:
                 raise EvalError(f"--step {args.step}: no checkpoint at that step in {len(lacking)} of the "
                                 f"{len(folders)} run(s): {'; '.join(lacking)}. Choose a step that every run has, "
                                 "or leave --step out for each run's latest")
+        if args.step is None:  # every run named at once, before any is loaded
+            empty = [path for _, path in folders if not _saved_steps(path)]
+            if empty:
+                raise EvalError(
+                    f"no finished checkpoint yet in {len(empty)} of the {len(folders)} run(s): {', '.join(empty)}. "
+                    "A run that is training saves its first after train.checkpoint_every env steps (its "
+                    "metrics.jsonl shows how far it is); one stopped before its first save has nothing to "
+                    "evaluate: train it again, or --resume it")
         from cmsac_jax import compile_cache  # imports jax: after the refusals that need only the folders
 
         compile_cache.enable()
         runs = [load_run(path, args.step, name) for name, path in folders]
+        say_steps(runs, args.step == "best")
         steps_of = {r.name: r.step for r in runs}
         for sweep in sweeps if args.step != "best" else ():  # each run's best is at a step of its own
             steps = {m["run"]: steps_of[m["run"]] for m in sweep["runs"]}

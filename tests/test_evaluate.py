@@ -70,6 +70,8 @@ def test_all_outputs_appear_with_their_keys(evaluated):
         "runs of one folder name are told apart by their parent folders; a sweep's folder stands for its runs"
     first, second = result["runs"][names[0]], result["runs"][names[1]]
     assert second["step"] < first["step"]
+    for name in names:  # the terminal says which step each run is evaluated at
+        assert f"evaluating {name}: its checkpoint of env step {result['runs'][name]['step']:,}\n" in proc.stderr
     # one program for every trajectory and magnitude, shared by all runs, each on its own actor
     assert "1 evaluation program for 4 runs" in proc.stdout
     assert first["trajectories"]["ellipse"] != second["trajectories"]["ellipse"]
@@ -286,6 +288,22 @@ def test_a_step_that_a_run_lacks_is_refused_for_every_run_before_jax_is_imported
     assert f"--step 7: no checkpoint at that step in 1 of the 1 run(s): {run} has " in proc.stderr, proc.stderr
     imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
     assert "cmsac_jax.run_dir" in imported and not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_run_without_a_finished_checkpoint_is_refused_before_jax_is_imported(smoke_run, tmp_path):
+    """A run that has just started (checkpoints/ still empty): refused at once, saying why."""
+    run, _ = smoke_run
+    started = tmp_path / "started"
+    (started / "checkpoints").mkdir(parents=True)
+    shutil.copy(run / "config.yaml", started / "config.yaml")
+    (started / "metrics.jsonl").write_text("")
+    proc = run_cli("-X", "importtime", "evaluate.py", "--run", str(run), "--run", str(started),
+                   "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    assert f"no finished checkpoint yet in 1 of the 2 run(s): {started}. A run that is training" in proc.stderr
+    imported = {line.rsplit("|", 1)[1].strip() for line in proc.stderr.splitlines() if line.startswith("import time:")}
+    assert not imported & {"jax", "mujoco", "brax", "orbax.checkpoint"}
     assert not (tmp_path / "o").exists()
 
 
