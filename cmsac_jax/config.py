@@ -184,7 +184,7 @@ def convert(tp: Any, value: Any, key: str) -> Any:
         return None
     if origin is tuple:
         if not isinstance(value, (list, tuple)):
-            raise ConfigError(f"{key}: expected a {_type_name(tp)}, got {value!r}")
+            raise ConfigError(f"{key}: expected a {_type_name(tp)}, got {value!r}{_as_list_hint(value)}")
         args = typing.get_args(tp)
         if args and args[-1] is Ellipsis:
             return tuple(convert(args[0], v, f"{key}[{i}]") for i, v in enumerate(value))
@@ -387,6 +387,13 @@ def validate(cfg: Config) -> None:
          f"must be at least algo.batch_size={a.batch_size}, got {t.buffer_capacity}")
 
 
+def _as_list_hint(value: Any) -> str:
+    """How to write a list for a value given without brackets (`--set train.eval_trajectories=square`)."""
+    if isinstance(value, (str, int, float)) and not isinstance(value, bool):
+        return f"; write [{value}] (in brackets, quoted for the shell)"
+    return ""
+
+
 def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     """Typed, validated Config from a raw mapping. `env_params_class` checks `env.params`."""
     sweep = raw.get("sweep")
@@ -394,6 +401,9 @@ def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     for axis, values in axes.items() if isinstance(axes, Mapping) else ():
         if not isinstance(values, (list, tuple)):  # a sweep over one value is still a list
             one = axis_key(axis)
+            if isinstance(values, str) and "," in values:  # `--set sweep.seed=0,1`: the brackets left out
+                raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
+                                  f"[{values}] (in brackets, quoted for the shell: --set 'sweep.{axis}=[{values}]')")
             raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
                               f"[{values!r}], or set the one value without a sweep ({one}={values!r})")
     if isinstance(axes, Mapping):

@@ -75,6 +75,10 @@ def test_sweep_values_are_typed_as_their_keys():
         ("sweep.seed=3", "sweep.seed: a sweep axis takes a list of values, got 3; write [3], or set the one value "
                          "without a sweep (train.seed=3)"),
         ("sweep.algo.tau=0.01", "sweep.algo.tau: a sweep axis takes a list of values, got 0.01; write [0.01]"),
+        ("sweep.seed=0,1", "sweep.seed: a sweep axis takes a list of values, got '0,1'; write [0,1] (in brackets, "
+                           "quoted for the shell: --set 'sweep.seed=[0,1]')"),
+        ("train.eval_trajectories=square", "train.eval_trajectories: expected a list of str, got 'square'; write "
+                                           "[square] (in brackets"),
     ],
 )
 def test_bad_values_name_the_key(override, message):
