@@ -45,6 +45,17 @@ def _is_run(path: str) -> bool:
     return path.endswith(".jsonl") and os.path.isfile(path) or os.path.isfile(os.path.join(path, "metrics.jsonl"))
 
 
+def _split_name(item: str) -> tuple[str, str, str]:
+    """NAME=PATH split at the first '=' after which a run's path (or a glob) begins, so that a name
+    may hold '=' ("lr=3e-4=runs/a"); at the first '=' when none does (whose error then names it)."""
+    starts = [i for i, c in enumerate(item) if c == "="]
+    for i in starts:
+        first = item[i + 1:].split(",")[0]
+        if os.path.exists(first) or glob.has_magic(first) and glob.glob(first):
+            return item[:i], "=", item[i + 1:]
+    return item.partition("=")
+
+
 def expand(spec: str) -> list[str]:
     """A PATH argument (comma-separated, each a path or a glob) -> the run paths it names, in order,
     each once. A glob keeps only what is a run (a folder with metrics.jsonl, or a .jsonl file), so
@@ -189,9 +200,11 @@ def main(argv=None):
         raise SystemExit(f"--last {args.last}: must be at least 1 (the number of evaluations averaged at the end)")
     if args.plot and not os.path.isdir(os.path.dirname(os.path.abspath(args.plot))):
         raise SystemExit(f"--plot {args.plot}: its folder does not exist; create it or choose another path")
+    if args.plot and os.path.exists(args.plot):
+        raise SystemExit(f"--plot {args.plot}: it exists and is never overwritten; choose another path, or delete it")
     paths = {}
     for item in args.runs:
-        name, sep, spec = item.partition("=")
+        name, sep, spec = _split_name(item)
         if not sep:
             raise SystemExit(f"{item!r}: expected NAME=PATH (or NAME=PATH,PATH,... or NAME='GLOB' for a group)")
         if name in paths:

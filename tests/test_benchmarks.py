@@ -134,6 +134,13 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
             compare_runs.main([f"X={paths[0]}", "--last", last])
     with pytest.raises(SystemExit, match="its folder does not exist"):
         compare_runs.main([f"X={paths[0]}", "--plot", str(tmp_path / "nope" / "c.png")])
+    (tmp_path / "drawn.png").write_bytes(b"a figure")
+    with pytest.raises(SystemExit, match="it exists and is never overwritten"):
+        compare_runs.main([f"X={paths[0]}", "--plot", str(tmp_path / "drawn.png")])
+    assert (tmp_path / "drawn.png").read_bytes() == b"a figure"
+    # a name may hold '=': the split comes where a run's path begins
+    assert compare_runs._split_name(f"lr=3e-4={paths[0]},{paths[1]}") == ("lr=3e-4", "=", f"{paths[0]},{paths[1]}")
+    assert compare_runs._split_name("lr=3e-4=nowhere")[0] == "lr", "no path anywhere: the first '=' (its error names it)"
 
 
 def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
