@@ -442,8 +442,10 @@ def write_markdown(result: dict, path: str) -> None:
     if result.get("over_seeds"):
         mags = [e["magnitude"] for e in next(iter(runs.values()))["robustness"]]
         lines += over_seeds_markdown(result["over_seeds"], trajs, mags)
-    if result.get("videos"):
+    if result.get("videos") or result.get("video_skipped"):
         lines += ["", "## Videos", ""] + [f"- {v}" for v in result["videos"]]
+        if result.get("video_skipped"):  # --video asked for, and rendering failed
+            lines += [""] * bool(result["videos"]) + [result["video_skipped"]]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
 
@@ -789,7 +791,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
                 write_video(env, per[i]["_video"], path, video, length=int(per[i]["length"][0]))
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
-                video_note = f"video skipped: {e}"
+                video_note = f"videos skipped (the evaluation itself is complete): {e}"
                 print(video_note, file=sys.stderr)
                 break
         result["runs"][run.name] = entry
@@ -811,6 +813,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     plot_results(result, metrics, out, envs.phase_names(env_names.pop()) if len(env_names) == 1 else ())
     print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation program{'s' * (len(programs) != 1)} "
           f"for {len(runs)} run{'s' * (len(runs) != 1)}: runs with the same env and networks share one)")
+    if video_note:
+        print("  no videos: rendering failed (why: eval.md's Videos, and above)")
     for name, r in result["runs"].items():
         for t, s in r["trajectories"].items():
             print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "

@@ -526,3 +526,15 @@ def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
     finally:
         signal.signal(signal.SIGTERM, outer)
     assert not (tmp_path / "eval").exists()
+
+
+def test_eval_md_says_when_the_videos_were_skipped(evaluated, tmp_path):
+    """--video whose rendering failed: the evaluation stands, and eval.md says why it has no videos
+    (it used to say nothing; only eval.json's video_skipped and a line on stderr did)."""
+    _, out, _ = evaluated
+    result = json.loads((out / "eval.json").read_text())
+    assert result["videos"] and "video_skipped" not in result
+    result |= {"videos": [], "video_skipped": "videos skipped (the evaluation itself is complete): no OpenGL context"}
+    evaluate.write_markdown(result, str(tmp_path / "eval.md"))
+    md = (tmp_path / "eval.md").read_text()
+    assert md.endswith("## Videos\n\nvideos skipped (the evaluation itself is complete): no OpenGL context\n"), md[-300:]
