@@ -185,11 +185,11 @@ class Checkpointer:
     def _reading(self, read: Any) -> Any:
         """read(), which lists the folder; for a reader, again if a step vanished meanwhile (orbax
         raises either error): the run may be training, deleting its oldest steps."""
-        for attempt in range(3):
+        for attempt in range(20):  # 3 tries ran out at times on one loaded core, a save every few ms
             try:
                 return read()
             except (FileNotFoundError, NotADirectoryError):
-                if not self._read_only or attempt == 2:
+                if not self._read_only or attempt == 19:
                     raise
                 time.sleep(0.1)
 

@@ -14,6 +14,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", os.path.join(ROOT, ".pytest_cache", "jax"))
 os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
+# imageio-ffmpeg otherwise starts ffmpeg through a preexec_fn, a fork of this multithreaded (JAX)
+# process that can hang; evaluate.py sets the same in its own process
+os.environ.setdefault("IMAGEIO_FFMPEG_NO_PREVENT_SIGINT", "1")
 if shutil.which("nvidia-smi") is None:
     from cmsac_jax.gpu_graphs import add_flags
 
@@ -26,8 +29,12 @@ import pytest
 
 
 def run_cli(*args, env=None, check=False, timeout=600):
-    """Runs a repo command (train.py / evaluate.py) as a user would, returning the process."""
-    full_env = dict(os.environ, **(env or {}))
+    """Runs a repo command (train.py / evaluate.py) as a user would, returning the process.
+
+    Without PYTHONUNBUFFERED (which some shells export): unbuffered, each print to stderr is two
+    writes, its text and then its newline, and a background thread's line (orbax, tensorstore,
+    XLA) can land between them and break the line a test looks for; line-buffered, one write."""
+    full_env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"} | (env or {})
     proc = subprocess.run([sys.executable, *args], cwd=ROOT, env=full_env, capture_output=True, text=True,
                           timeout=timeout)
     if check and proc.returncode != 0:
