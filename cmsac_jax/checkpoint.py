@@ -60,7 +60,7 @@ def _aborted_read_noise(previous):
 
     def hook(unraisable) -> None:
         late_wake = (unraisable.exc_type is RuntimeError and str(unraisable.exc_value) == "Event loop is closed"
-                     and "call_soon_threadsafe" in _function_names(unraisable.exc_traceback))
+                     and any(c.co_name == "call_soon_threadsafe" for c in _codes(unraisable.exc_traceback)))
         if not late_wake:
             previous(unraisable)
 
@@ -68,12 +68,11 @@ def _aborted_read_noise(previous):
     return hook
 
 
-def _function_names(tb) -> list[str]:
-    names = []
+def _codes(tb):
+    """The code objects of a traceback's frames, outermost first."""
     while tb is not None:
-        names.append(tb.tb_frame.f_code.co_name)
+        yield tb.tb_frame.f_code
         tb = tb.tb_next
-    return names
 
 
 class _AbandonedOrbaxRead(logging.Filter):
@@ -85,13 +84,7 @@ class _AbandonedOrbaxRead(logging.Filter):
         if "exception was never retrieved" not in record.getMessage() or not record.exc_info:
             return True
         _, error, tb = record.exc_info
-        if "tensorstore_spec" in str(error):
-            return False
-        while tb is not None:
-            if f"{os.sep}orbax{os.sep}" in tb.tb_frame.f_code.co_filename:
-                return False
-            tb = tb.tb_next
-        return True
+        return not ("tensorstore_spec" in str(error) or any(f"{os.sep}orbax{os.sep}" in c.co_filename for c in _codes(tb)))
 
 
 if not getattr(sys.unraisablehook, "quiets_aborted_reads", False):
