@@ -19,9 +19,7 @@ import json
 import math
 import os
 import shutil
-import signal
 import sys
-import threading
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
@@ -621,21 +619,11 @@ def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480),
     return path
 
 
-def stop_on_sigterm() -> None:
-    """SIGTERM (`timeout`, `kill`, a scheduler's preemption) stops an evaluation as Ctrl-C does:
-    its incomplete folder is removed, so the same command can run again. Python's default ends
-    the process at once, leaving an empty folder that refused that command."""
-
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
-
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, interrupt)
-
-
 def main(argv=None) -> int:
     args = parse_args(argv)
-    stop_on_sigterm()
+    from cmsac_jax.interrupts import stop_on_sigterm
+
+    stop_on_sigterm()  # a SIGTERM takes Ctrl-C's path: the incomplete folder is removed
     from cmsac_jax import gpu_graphs
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then

@@ -112,19 +112,22 @@ def trainer_factory(cfg):
 
 
 def stopped_note(out: str | None) -> str:
-    """What a Ctrl-C leaves: the --resume command, and whether it goes on from a checkpoint."""
+    """What a Ctrl-C or SIGTERM leaves: the --resume command, and whether it goes on from a checkpoint."""
     if out is None or not os.path.isfile(os.path.join(out, "config.yaml")):
-        return "stopped (Ctrl-C) before the run folder was written"
+        return "stopped (Ctrl-C or SIGTERM) before the run folder was written"
     # a sweep of several programs (an algo.name axis) keeps each program's checkpoints in program-*/
     dirs = [out] + [os.path.join(out, d) for d in sorted(os.listdir(out)) if d.startswith("program-")]
     ckpts = [os.path.join(d, "checkpoints") for d in dirs]
     saved = any(os.path.isdir(c) and any(name.isdigit() for name in os.listdir(c)) for c in ckpts)
-    return (f"stopped (Ctrl-C); python train.py --out {out} --resume goes on from "
+    return (f"stopped (Ctrl-C or SIGTERM); python train.py --out {out} --resume goes on from "
             f"{'its latest checkpoint' if saved else 'the start (no checkpoint was saved yet)'}")
 
 
 def main(argv=None) -> int:
     args = parse_args(argv)
+    from cmsac_jax.interrupts import stop_on_sigterm
+
+    stop_on_sigterm()  # a scheduler's SIGTERM takes Ctrl-C's path: saves in flight end, the resume is named
     from cmsac_jax import gpu_graphs
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then

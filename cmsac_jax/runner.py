@@ -14,7 +14,6 @@ root, which is what `--resume` continues.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import json
 import math
@@ -22,7 +21,6 @@ import os
 import re
 import signal
 import sys
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Mapping, Sequence
@@ -34,13 +32,15 @@ from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer, move_aside
+from cmsac_jax.interrupts import held_interrupt
 from cmsac_jax.run_dir import (BEST_DIR, CheckpointError, RunError, check_resume_config, num_chunks,
                                prepare_run_dir, steps_per_chunk, write_whole)
 from cmsac_jax.training import check_backend
 
 WALL_CLOCK_KEYS = ("wall_s", "env_steps_per_s")
 # Crash injection for the resume tests: SIGKILL this process once the metrics line of this env
-# step is written and every checkpoint saved so far (this step's too) is on disk, as a kill -9 would.
+# step is written and every checkpoint saved so far (this step's too) is on disk, as a kill -9 would;
+# "STEP:TERM" sends SIGTERM instead, as a scheduler's preemption does.
 KILL_AT_ENV_VAR = "CMSAC_KILL_AT_STEP"
 
 
@@ -468,10 +468,11 @@ def train_runs(
                         for b in bests if retained else ():
                             b.prune(retained[0])
             bar.update(chunk_steps * len(runs), _postfix(runs[0].rows[-1]))
-            if os.environ.get(KILL_AT_ENV_VAR) == str(env_steps):
+            kill_at, _, kill_with = os.environ.get(KILL_AT_ENV_VAR, "").partition(":")
+            if kill_at == str(env_steps):
                 for c in checkpointers:
                     c.wait()  # the kill comes after every save started so far is on disk
-                os.kill(os.getpid(), signal.SIGKILL)
+                os.kill(os.getpid(), getattr(signal, f"SIG{kill_with or 'KILL'}"))
         if bests:  # once the last checkpoint is on disk, a resume starts from it: only the best is left
             root_ckpt.wait()
             for b in bests:
@@ -560,26 +561,6 @@ def save_missing_actors(run_ckpts: Sequence[Checkpointer], step: int, actor_of: 
     for i, ckpt in enumerate(run_ckpts):
         if step not in ckpt.steps():
             ckpt.save(step, None, actor_of(i), {k: meta[k] for k in ("chunk", "wall_s") if k in meta})
-
-
-@contextlib.contextmanager
-def held_interrupt():
-    """Holds a Ctrl-C (SIGINT) that comes inside the block until the block ends, then raises it:
-    a checkpoint save cut short while it is being started leaves orbax's background threads to
-    fail at exit, where one that has started is finished or dropped by close(). Only in the main
-    thread with Python's own SIGINT handler in place (elsewhere the block runs as it is)."""
-    if threading.current_thread() is not threading.main_thread() or \
-            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
-        yield
-        return
-    caught = []
-    previous = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if caught:
-        raise KeyboardInterrupt
 
 
 def _close_all(checkpointers: Sequence[Checkpointer], raise_first: bool = True) -> None:

@@ -512,6 +512,8 @@ def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
     import signal
     import time
 
+    from cmsac_jax.interrupts import stop_on_sigterm
+
     def evaluating(out, *_):  # a SIGTERM arrives mid-evaluation, after a file is written
         (tmp_path / "eval" / "eval.json").write_text("{")
         os.kill(os.getpid(), signal.SIGTERM)
@@ -520,7 +522,7 @@ def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
     monkeypatch.setattr(evaluate, "_evaluate_into", evaluating)
     outer = signal.getsignal(signal.SIGTERM)
     try:
-        evaluate.stop_on_sigterm()
+        stop_on_sigterm()
         with pytest.raises(KeyboardInterrupt):
             evaluate.run_evaluation([], ["ellipse"], [], 1, str(tmp_path / "eval"), None, progress=False)
     finally:

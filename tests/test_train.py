@@ -311,31 +311,50 @@ def test_resuming_one_run_of_a_sweep_points_at_the_sweep(smoke_run, tmp_path):
     assert sorted(os.listdir(sweep / "run-000")) == ["config.yaml"]
 
 
-def test_a_ctrl_c_inside_a_save_is_held_until_the_save_has_started():
+@pytest.mark.parametrize("name", ["SIGINT", "SIGTERM"])
+def test_a_ctrl_c_or_sigterm_inside_a_save_is_held_until_the_save_has_started(name):
     import signal
 
-    from cmsac_jax.runner import held_interrupt
+    from cmsac_jax.interrupts import held_interrupt, stop_on_sigterm
 
-    # Python's own handler, as in a terminal: a pytest started in the background (`pytest &` in a
-    # script) inherits SIGINT ignored, and Python then leaves it so
-    outer = signal.signal(signal.SIGINT, signal.default_int_handler)
+    signum = getattr(signal, name)
+    outer = signal.getsignal(signum)
+    # Python's own SIGINT handler, as in a terminal (a pytest started in the background, `pytest &`
+    # in a script, inherits SIGINT ignored, and Python then leaves it so); train.py's SIGTERM one
+    signal.signal(signal.SIGINT, signal.default_int_handler) if name == "SIGINT" else stop_on_sigterm()
+    handler = signal.getsignal(signum)
     try:
         done = []
         with pytest.raises(KeyboardInterrupt):
             with held_interrupt():
-                os.kill(os.getpid(), signal.SIGINT)
+                os.kill(os.getpid(), signum)
                 done.append("the block ran on")
         assert done == ["the block ran on"]
-        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        assert signal.getsignal(signum) is handler
     finally:
-        signal.signal(signal.SIGINT, outer)
+        signal.signal(signum, outer)
+
+
+def test_a_sigterm_stops_a_run_as_ctrl_c_does_and_names_the_resume(tmp_path):
+    """`timeout`, `kill` and a scheduler's preemption send SIGTERM, whose Python default ended
+    train.py at once, printing nothing: now, as a Ctrl-C, the saves end, the resume is named and
+    the status is 130. Compiled programs come from the smoke run's (the suite's compile cache)."""
+    out = tmp_path / "run"
+    proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress",
+                   env={KILL_AT_ENV_VAR: "400:TERM"})
+    assert proc.returncode == 130, proc.stderr
+    assert proc.stderr.rstrip().endswith(
+        f"stopped (Ctrl-C or SIGTERM); python train.py --out {out} --resume goes on from its latest checkpoint")
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert read_metrics(str(out / "metrics.jsonl"))[-1]["env_steps"] == 400
+    assert "400" in os.listdir(out / "checkpoints") and not (out / "summary.json").exists()
 
 
 def test_a_ctrl_c_names_the_resume_and_finds_a_sweeps_program_checkpoints(tmp_path):
     import train
 
     out = tmp_path / "sweep"
-    assert train.stopped_note(str(out)) == "stopped (Ctrl-C) before the run folder was written"
+    assert train.stopped_note(str(out)) == "stopped (Ctrl-C or SIGTERM) before the run folder was written"
     (out / "program-cmsac" / "checkpoints").mkdir(parents=True)
     (out / "config.yaml").write_text("")
     start = train.stopped_note(str(out))
