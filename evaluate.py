@@ -539,7 +539,9 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
                             label=f"{label} ({len(names)} runs, {r['trained_on']})" if j == 0 else "_nolegend_")
         ax.set_xlabel("disturbance magnitude (N, std of the anchor force)")
         ax.set_ylabel("normalized target reward")
-        ax.set_title("robustness", fontsize=9)
+        alone = any(len(names) == 1 for names in members.values())
+        ax.set_title("robustness: mean" + (", band ±1 std over episodes" if alone else "")
+                     + (", thin lines: a group's runs" if len(members) < len(runs) else ""), fontsize=9)
         if len(ax.get_legend_handles_labels()[0]) > 4:  # beside the axes, where it hides no curve
             ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
         else:
@@ -586,11 +588,11 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
             curves.fill_between(m, mu - sd, mu + sd, color=color, alpha=0.2)
     bars.set_xticks(np.arange(len(trajectories)), trajectories)
     bars.set_ylabel("normalized target reward")
-    bars.set_title("per path, over seeds", fontsize=9)
+    bars.set_title("per path: mean over seeds, whiskers ±1 sample std", fontsize=9)
     bars.legend(fontsize=7)
     if mags:
         curves.set_xlabel("disturbance magnitude (N, std of the anchor force)")
-        curves.set_title("under disturbance, on the training path, over seeds", fontsize=9)
+        curves.set_title("training path under disturbance: mean over seeds, band ±1 sample std", fontsize=9)
         curves.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

@@ -179,6 +179,8 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
         ax.xaxis.set_major_locator(MaxNLocator(nbins=5))
         ax.grid(alpha=0.3)
     axes[2].legend(fontsize=8)
+    if any(len(group) > 1 for group in runs.values()):
+        title += " (a group: mean of its runs, band: their min to max)"
     fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path, dpi=90)

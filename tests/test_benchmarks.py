@@ -143,7 +143,7 @@ def test_compare_runs_groups_a_sweeps_runs(tmp_path):
     assert compare_runs._split_name("lr=3e-4=nowhere")[0] == "lr", "no path anywhere: the first '=' (its error names it)"
 
 
-def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
+def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys, monkeypatch):
     rows = lambda steps: [{"eval/env_steps": s, "y": s / 1e6} for s in steps]
     said = set()
     for _ in range(2):  # a group's panels share its steps: said once
@@ -158,8 +158,13 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys):
         _metrics(str(tmp_path / f"run-00{i}"), target, 3_000_000)
     runs = {"one": [compare_runs.read(str(tmp_path / "run-000"))],
             "two": [compare_runs.read(str(tmp_path / f"run-00{i}")) for i in (1, 2)]}
+    import matplotlib.figure
+
+    saved, savefig = [], matplotlib.figure.Figure.savefig
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: (saved.append(fig), savefig(fig, *a, **k)))
     compare_runs.plot(runs, str(tmp_path / "curves.png"), "t")
     assert (tmp_path / "curves.png").stat().st_size > 0
+    assert saved[0].get_suptitle() == "t (a group: mean of its runs, band: their min to max)", "what the band is"
 
 
 def test_every_benchmark_script_explains_itself_and_its_defaults():
