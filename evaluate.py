@@ -2,7 +2,7 @@
 
     python evaluate.py --run runs/NAME [--run runs/OTHER ...] [--step N|best]    (a sweep's folder: all its runs)
         [--trajectories ellipse,s_curve,square,triangle] [--episodes 100]
-        [--disturbance 0,5,10,20,40] [--video] [--video-size 640x480] [--out DIR]
+        [--disturbance 0,5,10,20,40] [--video] [--video-size 640x480] [--video-plain] [--out DIR]
 
 A run's whole evaluation is one compiled, vmapped program: all episodes of every trajectory and
 of every disturbance magnitude at once, the deterministic policy (the actor's mean), and fixed
@@ -15,6 +15,7 @@ lost to an early termination count as zero.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
 import math
 import os
@@ -33,6 +34,7 @@ if "--video" in sys.argv:
 EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
 TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")
 MAX_VIDEO = (1280, 960)  # the scene's offscreen buffer (envs/scene.py)
+CAPTIONED = ("r_lift", "r_target", "on_target")  # the per-step metrics a video's caption shows
 
 
 class EvalError(ValueError):
@@ -64,6 +66,9 @@ def parse_args(argv=None):
     p.add_argument("--video", action="store_true", help="render one episode per trajectory to MP4")
     p.add_argument("--video-size", default=None, help="with --video: WIDTHxHEIGHT of the videos, multiples of 8 up to "
                                                              f"{MAX_VIDEO[0]}x{MAX_VIDEO[1]} (default: 640x480)")
+    p.add_argument("--video-plain", action="store_true",
+                   help="with --video: frames without their caption (run, path, checkpoint step; time and the "
+                        "step's lift and target rewards, and whether the ball is on the target)")
     p.add_argument("--out", default=None, help="output folder, never overwritten (default: <run>/eval, <run>/eval-<step> with --step, or evals/<a>-vs-<b> for several runs, evals/<a>-vs-<b>-<step> with --step; a name two runs share gets as many parent folders' names in front as tell them apart; one folder named twice, its position)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p.parse_args(argv)
@@ -125,6 +130,9 @@ def validate_args(args) -> tuple[list[str], list[float], tuple[int, int]]:
     if args.video_size is not None and not args.video:
         raise EvalError("--video-size sets the size of the videos that --video renders; add --video, or drop "
                         "--video-size")
+    if args.video_plain and not args.video:
+        raise EvalError("--video-plain renders the videos of --video without their captions; add --video, or "
+                        "drop --video-plain")
     return trajectories, mags, _video_size(args.video_size or "640x480")
 
 
@@ -336,7 +344,7 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
     units). Each cell's dict holds per-episode numpy arrays: normalized target/lift reward,
     on-target ratio, length, termination flags; the cells in `video_cells` also hold, under
     "_video", what a video of their first episode needs step by step: the physics and arm joint
-    angles and the target's world position (`write_video`).
+    angles, the target's world position and the caption's metrics (`write_video`).
     """
     import jax
     import jax.numpy as jnp
@@ -369,7 +377,8 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
         video = None
         if copies:
             ps = res.states.pipeline_state  # leaves (T, len(copies), ...)
-            video = {"qpos": ps.data.qpos, "arm_qpos": ps.arm_qpos, "target": jax.vmap(jax.vmap(env.target_world))(ps)}
+            video = {"qpos": ps.data.qpos, "arm_qpos": ps.arm_qpos, "target": jax.vmap(jax.vmap(env.target_world))(ps),
+                     **{k: res.states.metrics[k] for k in CAPTIONED}}  # the caption's, step by step
         return {k: v.reshape(n, episodes) for k, v in out.items()}, video
 
     compiled = jax.jit(program)
@@ -601,16 +610,21 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
 
 
 def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480), fps: int = 50,
-                length: int | None = None) -> str:
+                length: int | None = None, caption: str | None = None) -> str:
     """Renders one copy's episode (a cell's "_video" arrays, (T, ...) each) at size (width,
     height), its first `length` steps only (the episode's own length: after it ends the copy
-    stands frozen); raises RuntimeError with an install hint where GL is missing."""
+    stands frozen); raises RuntimeError with an install hint where GL is missing. caption: the
+    first line of each frame's caption (run, path, checkpoint), whose second gives the time and
+    that step's rewards (`caption_lines`); None for plain frames."""
     import imageio.v2 as imageio
 
     from envs.rendering import render_arrays
 
     frames = render_arrays(env, video["qpos"][:length], video["arm_qpos"][:length], video["target"][:length],
                            height=size[1], width=size[0])
+    if caption is not None:
+        frames = [draw_caption(fr, caption_lines(caption, t, env.dt, {k: video[k][t] for k in CAPTIONED}))
+                  for t, fr in enumerate(frames)]
     # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
     # this multithreaded JAX process the unsafe way (JAX warns of deadlocks); without it,
     # subprocess spawns ffmpeg directly, and Ctrl-C stops ffmpeg along with the evaluation.
@@ -619,6 +633,44 @@ def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480),
         for fr in frames:
             w.append_data(fr)
     return path
+
+
+def caption_lines(first: str, t: int, dt: float, step: dict) -> list[str]:
+    """A frame's caption: `first`, then the time, the step's lift and target rewards and whether
+    the ball is on the target (step: that step's CAPTIONED metrics)."""
+    on = "   on target" if step["on_target"] > 0 else " " * 12  # monospaced: the box keeps its width
+    return [first, f"t {(t + 1) * dt:5.2f} s   lift {float(step['r_lift']):.2f}   "
+                   f"target {float(step['r_target']):.2f}{on}"]
+
+
+def draw_caption(frame: np.ndarray, lines: list[str]) -> np.ndarray:
+    """The frame with `lines` in white on a darkened box at its top left, sized to its height
+    (and narrowed to its width)."""
+    from PIL import Image, ImageDraw
+
+    height, width = frame.shape[:2]
+    image = Image.fromarray(frame)
+    draw = ImageDraw.Draw(image, "RGBA")
+    pad, gap = max(2, height // 120), max(1, height // 240)
+    size = max(8, height // 30)
+    while size > 6 and max(draw.textlength(line, font=_font(size)) for line in lines) > width - 2 * pad:
+        size -= 1  # a narrow video: smaller letters, so that the lines fit
+    font = _font(size)
+    boxes = [draw.textbbox((0, 0), line, font=font) for line in lines]
+    line_h = max(b[3] for b in boxes) + gap
+    draw.rectangle((0, 0, max(b[2] for b in boxes) + 2 * pad, line_h * len(lines) + 2 * pad), fill=(0, 0, 0, 150))
+    for i, line in enumerate(lines):
+        draw.text((pad, pad + i * line_h), line, font=font, fill=(255, 255, 255, 255))
+    return np.asarray(image)
+
+
+@functools.lru_cache(maxsize=None)
+def _font(size: int):
+    """matplotlib's own monospaced font (every install has it), at `size` pixels."""
+    from matplotlib import font_manager
+    from PIL import ImageFont
+
+    return ImageFont.truetype(font_manager.findfont("DejaVu Sans Mono"), size)
 
 
 def main(argv=None) -> int:
@@ -689,7 +741,7 @@ def main(argv=None) -> int:
         return 130
     try:
         return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
-                              not args.no_progress, sweeps)
+                              not args.no_progress, sweeps, args.video_plain)
     except KeyboardInterrupt:  # run_evaluation has removed its incomplete folder and said so
         return 130
 
@@ -730,19 +782,19 @@ def evaluation_cells(trajectories: list[str], mags: list[float], trained_on: str
 
 
 def run_evaluation(runs: list[LoadedRun], trajectories, mags, episodes, out, video: tuple[int, int] | None,
-                   progress=True, sweeps=()) -> int:
-    """video: the videos' (width, height), or None for none. sweeps: expand_runs' sweeps, whose
-    runs that differ only in their seed are summarized over seeds."""
+                   progress=True, sweeps=(), plain_video=False) -> int:
+    """video: the videos' (width, height), or None for none; plain_video: without their captions.
+    sweeps: expand_runs' sweeps, whose runs that differ only in their seed are summarized over seeds."""
     os.makedirs(out)
     try:
-        return _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps)
+        return _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps, plain_video)
     except BaseException:  # Ctrl-C included: an incomplete folder would block the same command next time
         shutil.rmtree(out, ignore_errors=True)
         print(f"the evaluation stopped before it finished; removed its incomplete {out}", file=sys.stderr)
         raise
 
 
-def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps) -> int:
+def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, sweeps, plain_video=False) -> int:
     from tqdm import tqdm
 
     import envs
@@ -778,7 +830,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
         for i, t in enumerate(trajectories if video and video_note is None else ()):
             try:
                 path = os.path.join(out, f"{stem}-{t}.mp4")
-                write_video(env, per[i]["_video"], path, video, length=int(per[i]["length"][0]))
+                caption = None if plain_video else f"{run.name}   {t}   env step {run.step:,}"
+                write_video(env, per[i]["_video"], path, video, length=int(per[i]["length"][0]), caption=caption)
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
                 video_note = f"videos skipped (the evaluation itself is complete): {e}"

@@ -171,7 +171,27 @@ def test_video_has_one_frame_per_step_and_is_not_blank(evaluated):
         assert frames.shape == (lengths[video], 120, 160, 3), (video, frames.shape, lengths[video])
     assert 1 < lengths[videos[0]] <= T
     assert frames.std() > 10, "a blank video"
+    # the caption in every frame: white letters at the top left, where the sky is black
+    assert (frames[:, :8, :60].max(axis=(1, 2, 3)) > 150).all()
     assert not np.array_equal(frames[0], frames[-1]), "the scene moves"
+
+
+def test_a_caption_names_the_run_and_gives_each_steps_rewards():
+    lines = evaluate.caption_lines("seeds/run-000   square   env step 1,600", 49, 0.02,
+                                   {"r_lift": np.float32(0.931), "r_target": np.float32(0.7), "on_target": np.float32(1)})
+    assert lines == ["seeds/run-000   square   env step 1,600", "t  1.00 s   lift 0.93   target 0.70   on target"]
+    off = evaluate.caption_lines("a", 0, 0.02, {"r_lift": 0.5, "r_target": 0.1, "on_target": 0.0})[1]
+    assert "on target" not in off and len(off) == len(lines[1]), "monospaced: the box keeps its width"
+    frame = np.full((480, 640, 3), 128, np.uint8)
+    drawn = evaluate.draw_caption(frame, lines)
+    assert drawn.shape == frame.shape and drawn.dtype == np.uint8
+    changed = np.argwhere((drawn != frame).any(axis=-1))
+    (top, left), (bottom, right) = changed.min(axis=0), changed.max(axis=0)
+    assert top == 0 and left == 0 and bottom < 480 // 5 and right < 640 * 0.9, "a box at the top left"
+    box = drawn[:bottom, :right]
+    assert box.mean() < 100 and box.max() > 240, "white letters on a darkened box"
+    narrow = evaluate.draw_caption(np.full((120, 160, 3), 128, np.uint8), lines)
+    assert (narrow[30:] == 128).all(), "a small video's caption stays small"
 
 
 def test_two_evaluations_agree_exactly(evaluated, tmp_path):
@@ -269,6 +289,7 @@ def test_a_policy_gone_to_nan_ends_each_episode_as_nonfinite_and_scores_zero(scr
         (["--video", "--video-size", "640"], "--video-size: cannot read '640'"),
         (["--video", "--video-size", "2000x100"], "multiples of 8, at most 1280x960"),
         (["--video-size", "320x240"], "--video-size sets the size of the videos that --video renders; add --video"),
+        (["--video-plain"], "--video-plain renders the videos of --video without their captions; add --video"),
     ],
 )
 def test_bad_input_is_refused_with_its_message(smoke_run, tmp_path, capsys, args, message):
