@@ -143,8 +143,10 @@ def main(argv=None) -> int:
         points = grid(cfg) if cfg.sweep.axes else None  # refuses an axis that cannot be swept
         check_msac_weights(cfg, points)
         # Refuse an existing folder before importing (let alone compiling) anything heavy.
-        from cmsac_jax.run_dir import check_resume_config, length_note, prepare_run_dir
+        from cmsac_jax.run_dir import check_outside_runs, check_resume_config, length_note, prepare_run_dir
 
+        if not args.resume:
+            check_outside_runs(out)
         prepare_run_dir(out, args.resume)
         if args.resume:  # a changed learner or env would not take effect
             check_resume_config(out, cfg if points is None else root_config(cfg, programs(cfg, points)))

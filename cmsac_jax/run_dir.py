@@ -115,6 +115,22 @@ def check_not_sweep_part(out: str) -> None:
                        f"runs; resume the whole sweep: python train.py --out {sweep} --resume")
 
 
+def check_outside_runs(out: str) -> None:
+    """Refuses a new run's folder inside another run's (a folder above it with config.yaml beside
+    metrics.jsonl or checkpoints/): among that run's checkpoints/, best/ or a sweep's run-NNN/, it
+    would be taken for one of them, or pruned with them."""
+    path = os.path.abspath(out)
+    parent = os.path.dirname(path)
+    while parent != path:
+        if os.path.isfile(os.path.join(parent, "config.yaml")) and any(
+                os.path.exists(os.path.join(parent, name)) for name in ("metrics.jsonl", "checkpoints")):
+            host = parent if os.path.isabs(out) else os.path.relpath(parent)
+            raise RunError(f"--out {out} lies inside the run folder {host}, among that run's own files (checkpoints/, "
+                           "best/, a sweep's run-NNN/), which would be taken for it or pruned with it; choose a "
+                           "folder outside it with --out")
+        path, parent = parent, os.path.dirname(parent)
+
+
 def uncreatable(out: str) -> str | None:
     """Why the folder `out` (not there yet) cannot be made, or None: its nearest existing parent
     is a file, or a folder this user cannot write in."""

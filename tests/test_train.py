@@ -407,11 +407,37 @@ def test_bad_config_stops_before_compiling(args, message, tmp_path, capsys, monk
     import train
 
     monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))  # main sets it for its children
+    monkeypatch.setattr("cmsac_jax.interrupts.stop_on_sigterm", lambda: None)  # pytest's SIGTERM stays its own
     monkeypatch.chdir(ROOT)  # the paths are the repo's, as for run_cli
     out = tmp_path / "never"
     assert train.main(["--out", str(out), *args, "--no-progress"]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("inside", ["checkpoints/new", "best", "deeper/still/new"])
+def test_a_new_run_inside_another_runs_folder_is_refused(inside, tmp_path, capsys, monkeypatch):
+    """Among a run's checkpoints/ (or best/, or beside its files) a new run would be taken for one
+    of them, or pruned with them: refused before anything is made, naming the run."""
+    import train
+
+    monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))
+    monkeypatch.setattr("cmsac_jax.interrupts.stop_on_sigterm", lambda: None)
+    monkeypatch.chdir(ROOT)
+    run = tmp_path / "run"
+    (run / "checkpoints").mkdir(parents=True)
+    (run / "config.yaml").write_text("")
+    out = run / inside
+    assert train.main(["--config", "configs/smoke.yaml", "--out", str(out), "--no-progress"]) == 2
+    assert f"--out {out} lies inside the run folder {run}" in capsys.readouterr().err
+    assert not out.exists() and sorted(os.listdir(run)) == ["checkpoints", "config.yaml"]
+
+
+def test_a_folder_with_a_config_yaml_but_no_run_may_hold_runs(tmp_path):
+    from cmsac_jax.run_dir import check_outside_runs
+
+    (tmp_path / "config.yaml").write_text("")  # another tool's, or a sweep's of several programs
+    check_outside_runs(str(tmp_path / "runs" / "a"))
 
 
 @pytest.mark.parametrize("paths, message", [
