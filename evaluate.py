@@ -615,7 +615,8 @@ def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480),
     height), its first `length` steps only (the episode's own length: after it ends the copy
     stands frozen); raises RuntimeError with an install hint where GL is missing. caption: the
     first line of each frame's caption (run, path, checkpoint), whose second gives the time and
-    that step's rewards (`caption_lines`); None for plain frames."""
+    that step's rewards (`caption_lines`; in a small video, only a short second line); None for
+    plain frames."""
     import imageio.v2 as imageio
 
     from envs.rendering import render_arrays
@@ -623,8 +624,9 @@ def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480),
     frames = render_arrays(env, video["qpos"][:length], video["arm_qpos"][:length], video["target"][:length],
                            height=size[1], width=size[0])
     if caption is not None:
-        frames = [draw_caption(fr, caption_lines(caption, t, env.dt, {k: video[k][t] for k in CAPTIONED}))
-                  for t, fr in enumerate(frames)]
+        steps = [{k: video[k][t] for k in CAPTIONED} for t in range(len(frames))]
+        frames = [draw_caption(fr, caption_lines(caption, t, env.dt, step), [short_caption(t, env.dt, step)])
+                  for t, (fr, step) in enumerate(zip(frames, steps))]
     # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
     # this multithreaded JAX process the unsafe way (JAX warns of deadlocks); without it,
     # subprocess spawns ffmpeg directly, and Ctrl-C stops ffmpeg along with the evaluation.
@@ -643,19 +645,33 @@ def caption_lines(first: str, t: int, dt: float, step: dict) -> list[str]:
                    f"target {float(step['r_target']):.2f}{on}"]
 
 
-def draw_caption(frame: np.ndarray, lines: list[str]) -> np.ndarray:
-    """The frame with `lines` in white on a darkened box at its top left, sized to its height
-    (and narrowed to its width)."""
+def short_caption(t: int, dt: float, step: dict) -> str:
+    """caption_lines' second line in a small video's width (about 30 letters)."""
+    lift, target = (f"{float(step[k]):.2f}".replace("0.", ".", 1) for k in ("r_lift", "r_target"))
+    return f"{(t + 1) * dt:.2f} s lift {lift} target {target}{' on' if step['on_target'] > 0 else '   '}"
+
+
+def draw_caption(frame: np.ndarray, lines: list[str], short: list[str] | None = None) -> np.ndarray:
+    """The frame with `lines` in white on a darkened box at its top left, sized to its height.
+    Where they would not fit its width in letters of 8 pixels, `short` instead (if given), in
+    letters down to 6 pixels."""
     from PIL import Image, ImageDraw
 
     height, width = frame.shape[:2]
     image = Image.fromarray(frame)
     draw = ImageDraw.Draw(image, "RGBA")
     pad, gap = max(2, height // 120), max(1, height // 240)
-    size = max(8, height // 30)
-    while size > 6 and max(draw.textlength(line, font=_font(size)) for line in lines) > width - 2 * pad:
-        size -= 1  # a narrow video: smaller letters, so that the lines fit
-    font = _font(size)
+
+    def fitting(texts: list[str], smallest: int) -> int | None:  # the largest size that fits, if any
+        for size in range(max(8, height // 30), smallest - 1, -1):
+            if max(draw.textlength(line, font=_font(size)) for line in texts) <= width - 2 * pad:
+                return size
+        return None
+
+    size = fitting(lines, 8)
+    if size is None and short:
+        lines, size = short, fitting(short, 6)
+    font = _font(size or 6)  # wider than the frame even so: cut at its edge
     boxes = [draw.textbbox((0, 0), line, font=font) for line in lines]
     line_h = max(b[3] for b in boxes) + gap
     draw.rectangle((0, 0, max(b[2] for b in boxes) + 2 * pad, line_h * len(lines) + 2 * pad), fill=(0, 0, 0, 150))
@@ -675,9 +691,9 @@ def _font(size: int):
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    from cmsac_jax.interrupts import stop_on_sigterm
+    from cmsac_jax import interrupts
 
-    stop_on_sigterm()  # a SIGTERM takes Ctrl-C's path: the incomplete folder is removed
+    interrupts.stop_on_sigterm()  # a SIGTERM stops at the next run, as Ctrl-C: the incomplete folder is removed
     from cmsac_jax import gpu_graphs
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
@@ -733,17 +749,19 @@ def main(argv=None) -> int:
                 print(f"note: the runs of {sweep['sweep']} are at different steps "
                       f"({', '.join(f'{n} {s}' for n, s in steps.items())}); each is evaluated at its own latest "
                       "checkpoint (--step N picks one step for all)", file=sys.stderr)
+        interrupts.raise_if_stopped()  # a SIGTERM while the runs loaded
     except EvalError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # before the output folder exists: nothing was written
-        print("\nstopped (Ctrl-C or SIGTERM) before the evaluation began; nothing was written", file=sys.stderr)
-        return 130
+        print(f"\nstopped ({interrupts.stop_signal()}) before the evaluation began; nothing was written",
+              file=sys.stderr)
+        return interrupts.exit_status()
     try:
         return run_evaluation(runs, trajectories, mags, args.episodes, out, video_size if args.video else None,
                               not args.no_progress, sweeps, args.video_plain)
     except KeyboardInterrupt:  # run_evaluation has removed its incomplete folder and said so
-        return 130
+        return interrupts.exit_status()
 
 
 def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> list[dict]:
@@ -798,6 +816,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     from tqdm import tqdm
 
     import envs
+    from cmsac_jax import interrupts
     from cmsac_jax.runner import read_metrics
 
     bar = tqdm(total=len(runs), desc="evaluating", file=sys.stderr, disable=not progress)
@@ -808,6 +827,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     stems = file_names([run.name for run in runs])  # the videos' file names
 
     for run, stem in zip(runs, stems):
+        interrupts.raise_if_stopped()  # a SIGTERM: the stop comes between runs
         trained_on = run.cfg.env.trajectory
         cells = evaluation_cells(trajectories, mags, trained_on)
         key = (run.program_key, tuple(cells))
@@ -828,9 +848,11 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
             entry["robustness"].append({"magnitude": m, "target_reward_mean": float(np.mean(tr)),
                                         "target_reward_std": float(np.std(tr))})
         for i, t in enumerate(trajectories if video and video_note is None else ()):
+            interrupts.raise_if_stopped()
             try:
                 path = os.path.join(out, f"{stem}-{t}.mp4")
-                caption = None if plain_video else f"{run.name}   {t}   env step {run.step:,}"
+                actor = "best/ actor of env step" if run.best is not None else "env step"
+                caption = None if plain_video else f"{run.name}   {t}   {actor} {run.step:,}"
                 write_video(env, per[i]["_video"], path, video, length=int(per[i]["length"][0]), caption=caption)
                 result["videos"].append(os.path.basename(path))
             except (RuntimeError, ImportError) as e:
@@ -840,6 +862,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
         result["runs"][run.name] = entry
         bar.update(1)
     bar.close()
+    interrupts.raise_if_stopped()  # a SIGTERM during the last run: stopped as well, not written
     if video_note:
         result["video_skipped"] = video_note
     for sweep in sweeps:  # a sweep's run is told from its neighbours by its grid point
@@ -867,8 +890,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
 
 if __name__ == "__main__":
     code = main()
-    if code == 130:
-        # Ctrl-C. One that lands while XLA compiles the evaluation program stops the compile
+    if code in (130, 143):
+        # Ctrl-C (or SIGTERM). A Ctrl-C that lands while XLA compiles the evaluation program stops the compile
         # mid-way, and Python's teardown afterwards crashed at times: a segfault (exit 139) in 2
         # of 8 stops on a 2-core CPU through sys.exit, 0 of 8 this way
         # (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh). Nothing is left to write or close here:

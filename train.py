@@ -111,23 +111,23 @@ def trainer_factory(cfg):
     return lambda run_cfg, run_env: make_trainer(run_cfg, run_env, eval_variants=variants)
 
 
-def stopped_note(out: str | None) -> str:
-    """What a Ctrl-C or SIGTERM leaves: the --resume command, and whether it goes on from a checkpoint."""
+def stopped_note(out: str | None, by: str = "Ctrl-C") -> str:
+    """What a Ctrl-C or SIGTERM (by) leaves: the --resume command, and whether it goes on from a checkpoint."""
     if out is None or not os.path.isfile(os.path.join(out, "config.yaml")):
-        return "stopped (Ctrl-C or SIGTERM) before the run folder was written"
+        return f"stopped ({by}) before the run folder was written"
     # a sweep of several programs (an algo.name axis) keeps each program's checkpoints in program-*/
     dirs = [out] + [os.path.join(out, d) for d in sorted(os.listdir(out)) if d.startswith("program-")]
     ckpts = [os.path.join(d, "checkpoints") for d in dirs]
     saved = any(os.path.isdir(c) and any(name.isdigit() for name in os.listdir(c)) for c in ckpts)
-    return (f"stopped (Ctrl-C or SIGTERM); python train.py --out {out} --resume goes on from "
+    return (f"stopped ({by}); python train.py --out {out} --resume goes on from "
             f"{'its latest checkpoint' if saved else 'the start (no checkpoint was saved yet)'}")
 
 
 def main(argv=None) -> int:
     args = parse_args(argv)
-    from cmsac_jax.interrupts import stop_on_sigterm
+    from cmsac_jax import interrupts
 
-    stop_on_sigterm()  # a scheduler's SIGTERM takes Ctrl-C's path: saves in flight end, the resume is named
+    interrupts.stop_on_sigterm()  # a SIGTERM stops the run between chunks, as Ctrl-C: the resume is named
     from cmsac_jax import gpu_graphs
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
@@ -161,6 +161,7 @@ def main(argv=None) -> int:
         from cmsac_jax.training import Hyperparams
 
         make_trainer = trainer_factory(cfg)
+        interrupts.raise_if_stopped()  # a SIGTERM during the imports: before the run folder is written
 
         if points is not None:
             algos = sorted({c.algo.name for _, c in points})
@@ -181,8 +182,8 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:  # the runner has closed its checkpointers, each save in flight finished or dropped
-        print("\n" + stopped_note(out), file=sys.stderr)
-        return 130
+        print("\n" + stopped_note(out, interrupts.stop_signal()), file=sys.stderr)
+        return interrupts.exit_status()
     final = result.summary.get("final", {})
     paths = [f"eval/{t}/target_reward" for t in cfg.train.eval_trajectories]
     shown = {k: final[k] for k in sorted(final) if k in TRAY_ALIASES or k.startswith("eval/return")}

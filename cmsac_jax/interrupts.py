@@ -3,8 +3,12 @@ SIGTERM handler before anything heavy is imported.
 
 `timeout`, `kill` and a scheduler's preemption send SIGTERM, whose Python default ends the
 process at once: a run's save in flight is cut, and no resume line is printed; an evaluation
-leaves an empty folder that refuses the same command. `stop_on_sigterm` makes SIGTERM raise
-KeyboardInterrupt, so it takes Ctrl-C's path in both scripts."""
+leaves an empty folder that refuses the same command. With `stop_on_sigterm`, a SIGTERM only
+notes the request, and the scripts stop at their next safe point (`raise_if_stopped`: between
+chunks, before the run or the evaluation starts, between an evaluation's runs), taking Ctrl-C's
+path from there. The handler raises nothing itself: an exception raised wherever the main thread
+happens to be can be dropped (inside a garbage collector callback, which jax installs, Python
+prints it and goes on) or can crash the process (inside a C extension's import)."""
 
 from __future__ import annotations
 
@@ -12,38 +16,51 @@ import contextlib
 import signal
 import threading
 
+_requested: list[int] = []  # the stop signals received (stop_on_sigterm's handler)
 
-def _raise_interrupt(signum, frame):
-    raise KeyboardInterrupt
+
+def _note(signum, frame):
+    _requested.append(signum)
 
 
 def stop_on_sigterm() -> None:
-    """From now on, SIGTERM raises KeyboardInterrupt as Ctrl-C does (main thread only)."""
+    """From now on a SIGTERM asks for a stop at the next `raise_if_stopped` (main thread only)."""
     if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGTERM, _raise_interrupt)
+        signal.signal(signal.SIGTERM, _note)
 
 
-def _interrupting() -> list[signal.Signals]:
-    """The signals that raise KeyboardInterrupt now: SIGINT with Python's own handler (a process
-    started in the background inherits it ignored, and Python leaves it so), SIGTERM once
-    stop_on_sigterm has run."""
-    return [s for s, handler in ((signal.SIGINT, signal.default_int_handler), (signal.SIGTERM, _raise_interrupt))
-            if signal.getsignal(s) is handler]
+def raise_if_stopped() -> None:
+    """Raises KeyboardInterrupt if a SIGTERM has come: it then stops the script as a Ctrl-C would."""
+    if _requested:
+        raise KeyboardInterrupt
+
+
+def exit_status() -> int:
+    """A stopped script's exit status, as a shell gives a process that a signal ended: 143 after
+    a SIGTERM, 130 after a Ctrl-C."""
+    return 128 + (signal.SIGTERM if _requested else signal.SIGINT)
+
+
+def stop_signal() -> str:
+    return "SIGTERM" if _requested else "Ctrl-C"
 
 
 @contextlib.contextmanager
 def held_interrupt():
-    """Holds a Ctrl-C or SIGTERM that comes inside the block until the block ends, then raises
-    KeyboardInterrupt: a checkpoint save cut short while it is being started leaves orbax's
-    background threads to fail at exit, where one that has started is finished or dropped by
-    close(). Only in the main thread (elsewhere the block runs as it is)."""
-    held = _interrupting() if threading.current_thread() is threading.main_thread() else []
+    """Holds a Ctrl-C (SIGINT) that comes inside the block until the block ends, then raises it:
+    a checkpoint save cut short while it is being started leaves orbax's background threads to
+    fail at exit, where one that has started is finished or dropped by close(). Only in the main
+    thread with Python's own SIGINT handler in place (elsewhere the block runs as it is); a SIGTERM
+    raises nothing here anyway (stop_on_sigterm)."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
     caught = []
-    previous = {s: signal.signal(s, lambda *_: caught.append(True)) for s in held}
+    previous = signal.signal(signal.SIGINT, lambda *_: caught.append(True))
     try:
         yield
     finally:
-        for s, handler in previous.items():
-            signal.signal(s, handler)
+        signal.signal(signal.SIGINT, previous)
     if caught:
         raise KeyboardInterrupt

@@ -32,7 +32,7 @@ from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer, move_aside
-from cmsac_jax.interrupts import held_interrupt
+from cmsac_jax.interrupts import held_interrupt, raise_if_stopped
 from cmsac_jax.run_dir import (BEST_DIR, CheckpointError, RunError, check_resume_config, num_chunks,
                                prepare_run_dir, steps_per_chunk, write_whole)
 from cmsac_jax.training import check_backend
@@ -432,6 +432,7 @@ def train_runs(
     finished = False
     try:
         for chunk in range(start_chunk, n_chunks):
+            raise_if_stopped()  # a SIGTERM: after the compile, or after the last chunk's saves started
             t0 = time.time()
             state, m = run_chunk(state)
             m = jax.device_get(m)

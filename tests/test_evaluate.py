@@ -190,8 +190,16 @@ def test_a_caption_names_the_run_and_gives_each_steps_rewards():
     assert top == 0 and left == 0 and bottom < 480 // 5 and right < 640 * 0.9, "a box at the top left"
     box = drawn[:bottom, :right]
     assert box.mean() < 100 and box.max() > 240, "white letters on a darkened box"
-    narrow = evaluate.draw_caption(np.full((120, 160, 3), 128, np.uint8), lines)
-    assert (narrow[30:] == 128).all(), "a small video's caption stays small"
+    # a small video: one short line that fits its width, in letters of at least 6 pixels
+    step = {"r_lift": 0.931, "r_target": 0.7, "on_target": 1.0}
+    short = evaluate.short_caption(49, 0.02, step)
+    assert short == "1.00 s lift .93 target .70 on" and len(evaluate.short_caption(0, 0.02, step | {"on_target": 0})) \
+        == len(short)
+    small = np.full((120, 160, 3), 128, np.uint8)
+    narrow = evaluate.draw_caption(small, lines, [short])
+    changed = np.argwhere((narrow != small).any(axis=-1))
+    assert changed.max(axis=0)[0] < 16 and changed.max(axis=0)[1] < 159, "one line, inside the frame"
+    assert (evaluate.draw_caption(small, lines) != small).any(axis=-1)[:, -1].any(), "without it: cut at the edge"
 
 
 def test_two_evaluations_agree_exactly(evaluated, tmp_path):
@@ -531,28 +539,30 @@ def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, m
 
 
 def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
-    """`timeout`, `kill` and schedulers send SIGTERM: it must raise KeyboardInterrupt, whose path
-    removes the incomplete folder (Python's default ended the process and left it, refusing the
-    same command after)."""
+    """`timeout`, `kill` and schedulers send SIGTERM: the evaluation stops at its next check (here
+    the one after its runs), on Ctrl-C's path, which removes the incomplete folder (Python's
+    default ended the process and left it, refusing the same command after)."""
     import signal
-    import time
 
-    from cmsac_jax.interrupts import stop_on_sigterm
+    from cmsac_jax import interrupts
 
-    def evaluating(out, *_):  # a SIGTERM arrives mid-evaluation, after a file is written
-        (tmp_path / "eval" / "eval.json").write_text("{")
+    monkeypatch.setattr(interrupts, "_requested", [])
+    out = tmp_path / "eval"
+
+    def names(runs):  # a SIGTERM arrives mid-evaluation, once a file is written
+        (out / "eval.json").write_text("{")
         os.kill(os.getpid(), signal.SIGTERM)
-        time.sleep(5)
+        return []
 
-    monkeypatch.setattr(evaluate, "_evaluate_into", evaluating)
+    monkeypatch.setattr(evaluate, "file_names", names)
     outer = signal.getsignal(signal.SIGTERM)
     try:
-        stop_on_sigterm()
+        interrupts.stop_on_sigterm()
         with pytest.raises(KeyboardInterrupt):
-            evaluate.run_evaluation([], ["ellipse"], [], 1, str(tmp_path / "eval"), None, progress=False)
+            evaluate.run_evaluation([], ["ellipse"], [], 1, str(out), None, progress=False)
     finally:
         signal.signal(signal.SIGTERM, outer)
-    assert not (tmp_path / "eval").exists()
+    assert not out.exists() and interrupts.exit_status() == 143
 
 
 def test_eval_md_says_when_the_videos_were_skipped(evaluated, tmp_path):

@@ -311,40 +311,61 @@ def test_resuming_one_run_of_a_sweep_points_at_the_sweep(smoke_run, tmp_path):
     assert sorted(os.listdir(sweep / "run-000")) == ["config.yaml"]
 
 
-@pytest.mark.parametrize("name", ["SIGINT", "SIGTERM"])
-def test_a_ctrl_c_or_sigterm_inside_a_save_is_held_until_the_save_has_started(name):
+def test_a_ctrl_c_inside_a_save_is_held_until_the_save_has_started():
     import signal
 
-    from cmsac_jax.interrupts import held_interrupt, stop_on_sigterm
+    from cmsac_jax.interrupts import held_interrupt
 
-    signum = getattr(signal, name)
-    outer = signal.getsignal(signum)
-    # Python's own SIGINT handler, as in a terminal (a pytest started in the background, `pytest &`
-    # in a script, inherits SIGINT ignored, and Python then leaves it so); train.py's SIGTERM one
-    signal.signal(signal.SIGINT, signal.default_int_handler) if name == "SIGINT" else stop_on_sigterm()
-    handler = signal.getsignal(signum)
+    # Python's own handler, as in a terminal: a pytest started in the background (`pytest &` in a
+    # script) inherits SIGINT ignored, and Python then leaves it so
+    outer = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         done = []
         with pytest.raises(KeyboardInterrupt):
             with held_interrupt():
-                os.kill(os.getpid(), signum)
+                os.kill(os.getpid(), signal.SIGINT)
                 done.append("the block ran on")
         assert done == ["the block ran on"]
-        assert signal.getsignal(signum) is handler
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     finally:
-        signal.signal(signum, outer)
+        signal.signal(signal.SIGINT, outer)
+
+
+def test_a_sigterm_raises_nothing_where_it_lands_and_stops_at_the_next_check(monkeypatch):
+    """An exception raised by the handler itself could be dropped (in a garbage collector
+    callback of jax's, Python prints it and goes on: the run trained to its end) or crash the
+    process (in a C extension's import): the handler only notes the SIGTERM."""
+    import signal
+    import time
+
+    from cmsac_jax import interrupts
+
+    monkeypatch.setattr(interrupts, "_requested", [])
+    outer = signal.getsignal(signal.SIGTERM)
+    try:
+        interrupts.stop_on_sigterm()
+        interrupts.raise_if_stopped()  # none yet
+        assert (interrupts.exit_status(), interrupts.stop_signal()) == (130, "Ctrl-C")
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.05)  # the handler has run: nothing was raised
+        with pytest.raises(KeyboardInterrupt):
+            interrupts.raise_if_stopped()
+        assert (interrupts.exit_status(), interrupts.stop_signal()) == (143, "SIGTERM"), "as a shell reports it"
+    finally:
+        signal.signal(signal.SIGTERM, outer)
 
 
 def test_a_sigterm_stops_a_run_as_ctrl_c_does_and_names_the_resume(tmp_path):
     """`timeout`, `kill` and a scheduler's preemption send SIGTERM, whose Python default ended
-    train.py at once, printing nothing: now, as a Ctrl-C, the saves end, the resume is named and
-    the status is 130. Compiled programs come from the smoke run's (the suite's compile cache)."""
+    train.py at once, printing nothing: now the run stops before its next chunk, as a Ctrl-C, the
+    saves end, the resume is named and the status is 143. Compiled programs come from the smoke
+    run's (the suite's compile cache)."""
     out = tmp_path / "run"
     proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress",
                    env={KILL_AT_ENV_VAR: "400:TERM"})
-    assert proc.returncode == 130, proc.stderr
+    assert proc.returncode == 143, proc.stderr
     assert proc.stderr.rstrip().endswith(
-        f"stopped (Ctrl-C or SIGTERM); python train.py --out {out} --resume goes on from its latest checkpoint")
+        f"stopped (SIGTERM); python train.py --out {out} --resume goes on from its latest checkpoint")
     assert "Traceback" not in proc.stderr, proc.stderr
     assert read_metrics(str(out / "metrics.jsonl"))[-1]["env_steps"] == 400
     assert "400" in os.listdir(out / "checkpoints") and not (out / "summary.json").exists()
@@ -354,7 +375,8 @@ def test_a_ctrl_c_names_the_resume_and_finds_a_sweeps_program_checkpoints(tmp_pa
     import train
 
     out = tmp_path / "sweep"
-    assert train.stopped_note(str(out)) == "stopped (Ctrl-C or SIGTERM) before the run folder was written"
+    assert train.stopped_note(str(out)) == "stopped (Ctrl-C) before the run folder was written"
+    assert train.stopped_note(str(out), "SIGTERM") == "stopped (SIGTERM) before the run folder was written"
     (out / "program-cmsac" / "checkpoints").mkdir(parents=True)
     (out / "config.yaml").write_text("")
     start = train.stopped_note(str(out))
@@ -415,10 +437,12 @@ def test_bad_config_stops_before_compiling(args, message, tmp_path, capsys, monk
     assert not out.exists()
 
 
-@pytest.mark.parametrize("inside", ["checkpoints/new", "best", "deeper/still/new"])
+@pytest.mark.parametrize("inside", ["checkpoints/new", "best", "deeper/still/new", "LINK/new", "LINK/../new",
+                                    "program-msac/new"])
 def test_a_new_run_inside_another_runs_folder_is_refused(inside, tmp_path, capsys, monkeypatch):
-    """Among a run's checkpoints/ (or best/, or beside its files) a new run would be taken for one
-    of them, or pruned with them: refused before anything is made, naming the run."""
+    """Among a run's checkpoints/ (or best/, or beside its files, or a sweep's programs) a new run
+    would be taken for one of them, or pruned with them: refused before anything is made, naming
+    the run, also where a link leads there (LINK: to the run's checkpoints/; LINK/..: the run)."""
     import train
 
     monkeypatch.setenv("XLA_FLAGS", os.environ.get("XLA_FLAGS", ""))
@@ -426,18 +450,30 @@ def test_a_new_run_inside_another_runs_folder_is_refused(inside, tmp_path, capsy
     monkeypatch.chdir(ROOT)
     run = tmp_path / "run"
     (run / "checkpoints").mkdir(parents=True)
-    (run / "config.yaml").write_text("")
-    out = run / inside
+    shutil.copy(os.path.join(ROOT, "configs", "smoke.yaml"), run / "config.yaml")
+    if inside.startswith("program-"):  # a sweep of several programs: its root has no checkpoints/ of its own
+        (run / "checkpoints").rmdir()
+        (run / "program-msac").mkdir()
+    (tmp_path / "LINK").symlink_to(run / "checkpoints", target_is_directory=True)
+    before = sorted(os.listdir(run))
+    out = run / inside if not inside.startswith("LINK") else tmp_path / inside
     assert train.main(["--config", "configs/smoke.yaml", "--out", str(out), "--no-progress"]) == 2
-    assert f"--out {out} lies inside the run folder {run}" in capsys.readouterr().err
-    assert not out.exists() and sorted(os.listdir(run)) == ["checkpoints", "config.yaml"]
+    assert f"--out {out} lies inside the run folder {run}," in capsys.readouterr().err
+    assert not os.path.exists(out) and sorted(os.listdir(run)) == before
 
 
-def test_a_folder_with_a_config_yaml_but_no_run_may_hold_runs(tmp_path):
+def test_a_folder_of_runs_or_another_tools_may_hold_runs(tmp_path):
     from cmsac_jax.run_dir import check_outside_runs
 
-    (tmp_path / "config.yaml").write_text("")  # another tool's, or a sweep's of several programs
-    check_outside_runs(str(tmp_path / "runs" / "a"))
+    project = tmp_path / "project"  # another tool's config.yaml and checkpoints/
+    (project / "checkpoints").mkdir(parents=True)
+    (project / "config.yaml").write_text("model: resnet\nepochs: 3\n")
+    check_outside_runs(str(project / "runs" / "a"))
+    inputs = tmp_path / "experiment"  # this project's input config, kept beside the runs trained with it
+    inputs.mkdir()
+    shutil.copy(os.path.join(ROOT, "configs", "smoke.yaml"), inputs / "config.yaml")
+    (inputs / "seed-0").mkdir()
+    check_outside_runs(str(inputs / "seed-1"))
 
 
 @pytest.mark.parametrize("paths, message", [
