@@ -115,20 +115,38 @@ def check_not_sweep_part(out: str) -> None:
                        f"runs; resume the whole sweep: python train.py --out {sweep} --resume")
 
 
+def _is_run(folder: str) -> bool:
+    """Whether `folder` is a run's or a sweep's: this project's config.yaml (its env, algo and
+    train sections) beside what training writes (metrics.jsonl, summary.json, checkpoints/,
+    best/, a sweep's run-NNN/ or program-<algo>/). An input config kept in a folder of runs, or
+    another tool's config.yaml and checkpoints/, is neither."""
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return False
+    if "config.yaml" not in names or not any(
+            n in ("metrics.jsonl", "summary.json", "checkpoints", "best") or re.fullmatch(r"run-\d+|program-.+", n)
+            for n in names):
+        return False
+    try:
+        raw = config_lib.load_raw(os.path.join(folder, "config.yaml"))
+    except (config_lib.ConfigError, OSError):
+        return False
+    return isinstance(raw, Mapping) and {"env", "algo", "train"} <= set(raw)
+
+
 def check_outside_runs(out: str) -> None:
-    """Refuses a new run's folder inside another run's (a folder above it with config.yaml beside
-    metrics.jsonl or checkpoints/): among that run's checkpoints/, best/ or a sweep's run-NNN/, it
+    """Refuses a new run's folder inside another run's or sweep's (`_is_run`), the path as written
+    or as the links in it resolve: among that run's checkpoints/, best/ or a sweep's run-NNN/, it
     would be taken for one of them, or pruned with them."""
-    path = os.path.abspath(out)
-    parent = os.path.dirname(path)
-    while parent != path:
-        if os.path.isfile(os.path.join(parent, "config.yaml")) and any(
-                os.path.exists(os.path.join(parent, name)) for name in ("metrics.jsonl", "checkpoints")):
-            host = parent if os.path.isabs(out) else os.path.relpath(parent)
-            raise RunError(f"--out {out} lies inside the run folder {host}, among that run's own files (checkpoints/, "
-                           "best/, a sweep's run-NNN/), which would be taken for it or pruned with it; choose a "
-                           "folder outside it with --out")
-        path, parent = parent, os.path.dirname(parent)
+    for path in dict.fromkeys((os.path.abspath(out), os.path.realpath(out))):
+        parent = os.path.dirname(path)
+        while parent != path:
+            if _is_run(parent):
+                raise RunError(f"--out {out} lies inside the run folder {parent}, among that run's own files "
+                               "(checkpoints/, best/, a sweep's run-NNN/), which would be taken for it or pruned "
+                               "with it; choose a folder outside it with --out")
+            path, parent = parent, os.path.dirname(parent)
 
 
 def uncreatable(out: str) -> str | None:
