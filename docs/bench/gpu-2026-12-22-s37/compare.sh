@@ -5,6 +5,6 @@
 cd "$(dirname "$0")/../../.."
 C=docs/bench/gpu-2026-12-21-s36/sweeps/default; M=docs/bench/gpu-2026-12-22-s37/sweeps/msac
 for n in 5 13; do
-  [ $n = 13 ] && plot=(--plot docs/bench/gpu-2026-12-22-s37/learning_curves.png --title "paper ellipse: C-MSAC and MSAC, 8 seeds each (one vmapped program per algorithm, H200)")
+  [ $n = 13 ] && plot=(--plot docs/bench/gpu-2026-12-22-s37/learning_curves.png --title "paper ellipse: C-MSAC (H200) and MSAC (H100), 8 seeds each, one vmapped program per algorithm")
   python3 benchmarks/compare_runs.py "C-MSAC=$C/run-*" "MSAC=$M/run-*" --last $n --tests "${plot[@]}" | grep -v ": docs/bench/"
 done
