@@ -76,14 +76,15 @@ def test_s_curve_is_the_cubic_bezier_and_s_shaped():
     np.testing.assert_allclose(pts[-1], p[3], atol=1e-6)
     # P1 and P2 lie on opposite sides of the chord P0-P3, and the curve's
     # signed curvature changes sign once: an S, not a C.
+    cross = lambda a, b: a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]  # z of the 2-D cross product
     chord = p[3] - p[0]
-    side = lambda q: np.sign(np.cross(chord, q - p[0]))
+    side = lambda q: np.sign(cross(chord, q - p[0]))
     assert side(p[1]) == -side(p[2]) != 0
     s = np.linspace(0.0, 1.0, 1001)[:, None]
     p = p.astype(np.float64)
     d1 = 3 * (1 - s) ** 2 * (p[1] - p[0]) + 6 * (1 - s) * s * (p[2] - p[1]) + 3 * s**2 * (p[3] - p[2])
     d2 = 6 * (1 - s) * (p[2] - 2 * p[1] + p[0]) + 6 * s * (p[3] - 2 * p[2] + p[1])
-    curv = np.cross(d1, d2)
+    curv = cross(d1, d2)
     curv = np.sign(curv[np.abs(curv) > 1e-9])
     assert np.count_nonzero(np.diff(curv)) == 1
 
