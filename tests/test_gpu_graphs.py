@@ -67,7 +67,7 @@ def test_a_flagfile_survives_the_imports_and_is_read(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != gpu_graphs.ENV_VAR}
     env["XLA_FLAGS"] = str(flagfile)
     code = ("import os; import envs; from cmsac_jax import gpu_graphs; gpu_graphs.enable(); import jax; "
-            "print(os.environ['XLA_FLAGS']); print(jax.device_count())")
+            "print(os.environ['XLA_FLAGS']); print(len(jax.devices('cpu')))")  # the CPU's, on a GPU machine too
     proc = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     flags, count = proc.stdout.strip().splitlines()[-2:]
