@@ -42,6 +42,7 @@ def exit_status() -> int:
 
 
 def stop_signal() -> str:
+    """What stopped the script, as its last line names it."""
     return "SIGTERM" if _requested else "Ctrl-C"
 
 
