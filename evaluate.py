@@ -624,9 +624,11 @@ def write_video(env, video: dict, path: str, size: tuple[int, int] = (640, 480),
     frames = render_arrays(env, video["qpos"][:length], video["arm_qpos"][:length], video["target"][:length],
                            height=size[1], width=size[0])
     if caption is not None:
-        steps = [{k: video[k][t] for k in CAPTIONED} for t in range(len(frames))]
-        frames = [draw_caption(fr, caption_lines(caption, t, env.dt, step), [short_caption(t, env.dt, step)])
-                  for t, (fr, step) in enumerate(zip(frames, steps))]
+        def captioned(t: int, frame: np.ndarray) -> np.ndarray:
+            step = {k: video[k][t] for k in CAPTIONED}
+            return draw_caption(frame, caption_lines(caption, t, env.dt, step), [short_caption(t, env.dt, step)])
+
+        frames = [captioned(t, fr) for t, fr in enumerate(frames)]
     # imageio-ffmpeg starts ffmpeg with a Python preexec_fn (to keep Ctrl-C from it), which forks
     # this multithreaded JAX process the unsafe way (JAX warns of deadlocks); without it,
     # subprocess spawns ffmpeg directly, and Ctrl-C stops ffmpeg along with the evaluation.

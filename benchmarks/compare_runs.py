@@ -48,9 +48,9 @@ def _is_run(path: str) -> bool:
 def _split_name(item: str) -> tuple[str, str, str]:
     """NAME=PATH split at the first '=' after which a run's path (or a glob) begins, so that a name
     may hold '=' ("lr=3e-4=runs/a"); at the first '=' when none does (whose error then names it)."""
-    for i in (i for i, c in enumerate(item) if c == "="):
+    for i, c in enumerate(item):
         first = item[i + 1:].split(",")[0]
-        if os.path.exists(first) or glob.has_magic(first) and glob.glob(first):
+        if c == "=" and (os.path.exists(first) or glob.has_magic(first) and glob.glob(first)):
             return item[:i], "=", item[i + 1:]
     return item.partition("=")
 

@@ -178,11 +178,12 @@ class Checkpointer:
     def _reading(self, read: Any) -> Any:
         """read(), which lists the folder; for a reader, again if a step vanished meanwhile (orbax
         raises either error): the run may be training, deleting its oldest steps."""
-        for attempt in range(20):  # 3 tries ran out at times on one loaded core, a save every few ms
+        tries = 20  # 3 ran out at times on one loaded core, a save every few ms
+        for attempt in range(tries):
             try:
                 return read()
             except (FileNotFoundError, NotADirectoryError):
-                if not self._read_only or attempt == 19:
+                if not self._read_only or attempt == tries - 1:
                     raise
                 time.sleep(0.1)
 

@@ -400,12 +400,11 @@ def build(raw: Mapping, env_params_class: type | None = None) -> Config:
     axes = sweep.get("axes") if isinstance(sweep, Mapping) else None
     for axis, values in axes.items() if isinstance(axes, Mapping) else ():
         if not isinstance(values, (list, tuple)):  # a sweep over one value is still a list
-            one = axis_key(axis)
             if isinstance(values, str) and "," in values:  # `--set sweep.seed=0,1`: the brackets left out
-                raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
-                                  f"[{values}] (in brackets, quoted for the shell: --set 'sweep.{axis}=[{values}]')")
-            raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write "
-                              f"[{values!r}], or set the one value without a sweep ({one}={values!r})")
+                fix = f"[{values}] (in brackets, quoted for the shell: --set 'sweep.{axis}=[{values}]')"
+            else:
+                fix = f"[{values!r}], or set the one value without a sweep ({axis_key(axis)}={values!r})"
+            raise ConfigError(f"sweep.{axis}: a sweep axis takes a list of values, got {values!r}; write {fix}")
     if isinstance(axes, Mapping):
         raw = dict(raw, sweep=dict(sweep, axes={a: _typed_or_raw(a, v) for a, v in axes.items()}))
     cfg = from_dict(Config, raw)
