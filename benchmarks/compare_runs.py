@@ -149,6 +149,9 @@ def _curve(name: str, group: list[list[dict]], x_of, y_of, said: set) -> tuple[n
     return np.asarray(xs), np.asarray([[d[x] for x in xs] for d in per_run])
 
 
+TITLE_WIDTH = 125  # characters of the suptitle that the 13-inch figure holds on one line
+
+
 def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     import matplotlib
 
@@ -181,7 +184,9 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     axes[2].legend(fontsize=8)
     if any(len(group) > 1 for group in runs.values()):
         title += " (a group: mean of its runs, band: their min to max)"
-    fig.suptitle(title)
+    import textwrap
+
+    fig.suptitle("\n".join(textwrap.wrap(title, TITLE_WIDTH)))  # a long one on lines the figure holds
     fig.tight_layout()
     fig.savefig(path, dpi=90)
 

@@ -165,6 +165,11 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys, monk
     compare_runs.plot(runs, str(tmp_path / "curves.png"), "t")
     assert (tmp_path / "curves.png").stat().st_size > 0
     assert saved[0].get_suptitle() == "t (a group: mean of its runs, band: their min to max)", "what the band is"
+    long = "paper S-curve: C-MSAC and MSAC (H200), 8 seeds each, two vmapped programs of 4 seeds per algorithm"
+    compare_runs.plot(runs, str(tmp_path / "curves.png"), long)
+    lines = saved[1].get_suptitle().split("\n")
+    assert len(lines) == 2 and max(map(len, lines)) <= compare_runs.TITLE_WIDTH, "a long title wraps, not cut"
+    assert " ".join(lines) == long + " (a group: mean of its runs, band: their min to max)"
 
 
 def test_every_benchmark_script_explains_itself_and_its_defaults():
