@@ -33,6 +33,20 @@ def close(a, b):
     return float(jnp.max(jnp.abs(a - b)) / (jnp.max(jnp.abs(b)) + 1e-12))
 
 
+def assert_gradients_close(loss, layers, *args):
+    """The kernels' gradients against the `highest`-precision reference's, within RTOL plus 1.5x
+    the distance of XLA's own plain layers at its default precision from the same reference. On a
+    GPU, TF32 products put XLA's own gradients of these losses 1-14% (of the largest magnitude) off
+    the reference (session 41, docs/bench/gpu-2026-12-24-s41/: the kernels' are as far), so a bare
+    2% would fail XLA itself; a backward pass that is wrong is off by the gradient's whole size."""
+    grad = lambda fn: jax.tree.leaves(jax.grad(loss(fn), argnums=tuple(range(1 + len(args))))(layers, *args))
+    got, want = grad(fused_mlp.stacked_mlp), grad(reference)
+    xla = grad(lambda layers, x: fused_mlp.plain_mlp(layers, x))
+    for a, b, c in zip(got, want, xla):
+        assert a.shape == b.shape
+        assert close(a, b) < RTOL + 1.5 * close(c, b)
+
+
 @pytest.mark.parametrize("num_stack, num_groups, rows, sizes", [
     (8, 1, 40, (98, 256, 256, 1)),  # the critics of 2 agents x 2 phases x twins on the J_k states
     (4, 2, 70, (98, 64, 32, 1)),  # each agent's twins on its own rows; rows not a whole tile
@@ -45,12 +59,7 @@ def test_values_and_gradients_match_plain_layers(num_stack, num_groups, rows, si
     assert y.shape == (num_stack, rows, sizes[-1])
     assert close(y, reference(layers, x)) < RTOL
 
-    loss = lambda fn: lambda layers, x: jnp.sum(jnp.sin(fn(layers, x)))
-    got = jax.grad(loss(fused_mlp.stacked_mlp), argnums=(0, 1))(layers, x)
-    want = jax.grad(loss(reference), argnums=(0, 1))(layers, x)
-    for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
-        assert a.shape == b.shape
-        assert close(a, b) < RTOL
+    assert_gradients_close(lambda fn: lambda layers, x: jnp.sum(jnp.sin(fn(layers, x))), layers, x)
 
 
 def test_whole_width_products_give_the_same_values_and_gradients(monkeypatch):
@@ -61,10 +70,7 @@ def test_whole_width_products_give_the_same_values_and_gradients(monkeypatch):
     layers = random_layers(jax.random.PRNGKey(2), 4, (20, 64, 32, 3))
     x = jax.random.normal(jax.random.PRNGKey(3), (2, 24, 20))
     assert close(fused_mlp.stacked_mlp(layers, x), reference(layers, x)) < RTOL
-    loss = lambda fn: lambda layers: jnp.sum(jnp.sin(fn(layers, x)))
-    got, want = jax.grad(loss(fused_mlp.stacked_mlp))(layers), jax.grad(loss(reference))(layers)
-    for a, b in zip(jax.tree.leaves(got), jax.tree.leaves(want)):
-        assert close(a, b) < RTOL
+    assert_gradients_close(lambda fn: lambda layers: jnp.sum(jnp.sin(fn(layers, x))), layers)
 
 
 def test_tuning_values_the_kernels_cannot_use_are_refused_by_name():
