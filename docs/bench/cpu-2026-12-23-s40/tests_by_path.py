@@ -1,6 +1,6 @@
 """C-MSAC's runs against MSAC's on each path and disturbance of an evaluation's eval.json (by each
 run's `algo`): Welch's t and Mann-Whitney's U (two-sided) on each run's mean over its episodes, with the runs'
-means and medians.
+mean ± sample std and median.
 Session 40 (eval_paper.sh's evaluation, the default) and session 41 (eval_scurve.sh's).
     python3 docs/bench/cpu-2026-12-23-s40/tests_by_path.py [EVAL_JSON]"""
 
@@ -20,8 +20,8 @@ m = [r for r in runs.values() if r["algo"] == "msac"]
 def row(what, a, b):
     t = stats.ttest_ind(a, b, equal_var=False)
     u = stats.mannwhitneyu(a, b, alternative="two-sided")
-    mean = lambda x: sum(x) / len(x)
-    print(f"{what:34s} C-MSAC {mean(a):.3f} (median {np.median(a):.3f})  MSAC {mean(b):.3f} (median {np.median(b):.3f})  "
+    group = lambda x: f"{np.mean(x):.3f} ± {np.std(x, ddof=1):.3f} (median {np.median(x):.3f})"
+    print(f"{what:34s} C-MSAC {group(a)}  MSAC {group(b)}  "
           f"Welch t={t.statistic:6.2f} p={t.pvalue:.3g}  U={u.statistic:4.0f} p={u.pvalue:.3g}")
 
 
