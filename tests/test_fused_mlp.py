@@ -38,10 +38,11 @@ def assert_gradients_close(loss, layers, *args):
     the distance of XLA's own plain layers at its default precision from the same reference. On a
     GPU, TF32 products put XLA's own gradients of these losses 1-14% (of the largest magnitude) off
     the reference (session 41, docs/bench/gpu-2026-12-24-s41/: the kernels' are as far), so a bare
-    2% would fail XLA itself; a backward pass that is wrong is off by the gradient's whole size."""
+    2% would fail XLA itself; a backward pass that is wrong is off by the gradient's whole size. On a
+    CPU, where XLA's products are exact float32, that distance is 0 and is not computed."""
     grad = lambda fn: jax.tree.leaves(jax.grad(loss(fn), argnums=tuple(range(1 + len(args))))(layers, *args))
     got, want = grad(fused_mlp.stacked_mlp), grad(reference)
-    xla = grad(lambda layers, x: fused_mlp.plain_mlp(layers, x))
+    xla = grad(lambda layers, x: fused_mlp.plain_mlp(layers, x)) if GPU else want
     for a, b, c in zip(got, want, xla):
         assert a.shape == b.shape
         assert close(a, b) < RTOL + 1.5 * close(c, b)
