@@ -26,6 +26,7 @@ import json
 import os
 import re
 import sys
+import textwrap
 
 import numpy as np
 
@@ -184,8 +185,6 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     axes[2].legend(fontsize=8)
     if any(len(group) > 1 for group in runs.values()):
         title += " (a group: mean of its runs, band: their min to max)"
-    import textwrap
-
     fig.suptitle("\n".join(textwrap.wrap(title, TITLE_WIDTH)))  # a long one on lines the figure holds
     fig.tight_layout()
     fig.savefig(path, dpi=90)

@@ -36,7 +36,7 @@ def close(a, b):
 def assert_gradients_close(loss, layers, *args):
     """The kernels' gradients against the `highest`-precision reference's, within RTOL plus 1.5x
     the distance of XLA's own plain layers at its default precision from the same reference. On a
-    GPU, TF32 products put XLA's own gradients of these losses 1-14% (of the largest magnitude) off
+    GPU, TF32 products put XLA's own gradients of these losses up to 14% (of the largest magnitude) off
     the reference (session 41, docs/bench/gpu-2026-12-24-s41/: the kernels' are as far), so a bare
     2% would fail XLA itself; a backward pass that is wrong is off by the gradient's whole size. On a
     CPU, where XLA's products are exact float32, that distance is 0 and is not computed."""
