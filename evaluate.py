@@ -192,7 +192,8 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
             members.append({"index": len(runs), "settings": settings})
             runs.append((f"{name}/run-{i:03d}", run))
             given_as.append(path)
-        sweeps.append({"axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members})
+        sweeps.append({"axes": {k: list(v) for k, v in cfg.sweep.axes.items()}, "runs": members,
+                       "same_but_seeds": same_but_seeds(cfg)})
     seen = {}
     for given, (_, run) in zip(given_as, runs):
         first = seen.setdefault(os.path.realpath(run), given)
@@ -209,6 +210,43 @@ def expand_runs(paths: list[str]) -> tuple[list[tuple[str, str]], list[dict]]:
         # named as its runs are (a/seeds and b/seeds for two sweeps of one folder name)
         sweep["sweep"] = sweep["runs"][0]["run"].rsplit("/run-", 1)[0]
     return runs, sweeps
+
+
+def same_but_seeds(cfg) -> str | None:
+    """A sweep over seeds less its seeds: its config and its other axes, as text. Two sweeps with
+    the same text are parts of one study (seeds 0-3 trained in one call, 4-7 in the next). None for
+    a sweep without a seed axis."""
+    import dataclasses
+
+    from cmsac_jax import config as config_lib
+    from cmsac_jax.sweep_grid import find_seed_axis
+
+    seed_axis = find_seed_axis(cfg.sweep.axes)
+    if seed_axis is None:
+        return None
+    axes = {a: () if a == seed_axis else v for a, v in cfg.sweep.axes.items()}
+    return config_lib.dump(dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, seed=0),
+                                               sweep=config_lib.SweepConfig(axes=axes)))
+
+
+def studies(sweeps: list[dict]) -> list[dict]:
+    """expand_runs' sweeps with those that differ only in their seeds joined, in order, as one
+    sweep named 'a + b': its groups over seeds hold the runs of all its parts. Sweeps that share a
+    seed (one folder given twice, or a rerun) stay apart."""
+    from cmsac_jax.sweep_grid import find_seed_axis
+
+    out: list[dict] = []
+    for s in sweeps:
+        seed_axis = find_seed_axis(s["axes"])
+        into = next((o for o in out if s["same_but_seeds"] is not None and o["same_but_seeds"] == s["same_but_seeds"]
+                     and not set(o["axes"][seed_axis]) & set(s["axes"][seed_axis])), None)
+        if into is None:
+            out.append(dict(s, axes=dict(s["axes"]), runs=list(s["runs"])))
+        else:
+            into["axes"][seed_axis] = into["axes"][seed_axis] + s["axes"][seed_axis]
+            into["runs"] += s["runs"]
+            into["sweep"] += " + " + s["sweep"]
+    return out
 
 
 def run_labels(runs: list[tuple[str, str]]) -> list[str]:
@@ -767,10 +805,10 @@ def main(argv=None) -> int:
 
 
 def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> list[dict]:
-    """A sweep's runs that differ only in their seed, one group per setting of its other axes:
-    the mean and sample std over seeds of each path's mean target reward, lift reward and
-    on-target ratio, and of the target reward at each disturbance magnitude. Empty without a
-    seed axis of two seeds or more."""
+    """A sweep's runs (or a study's, `studies`) that differ only in their seed, one group per
+    setting of its other axes: the mean and sample std over seeds of each path's mean target
+    reward, lift reward and on-target ratio, and of the target reward at each disturbance
+    magnitude. Empty without a seed axis of two seeds or more."""
     from cmsac_jax.sweep import find_seed_axis, over_seeds
 
     seed_axis = find_seed_axis(sweep["axes"])
@@ -870,7 +908,7 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     for sweep in sweeps:  # a sweep's run is told from its neighbours by its grid point
         for member in sweep["runs"]:
             result["runs"][member["run"]]["settings"] = member["settings"]
-    groups = [g for sweep in sweeps for g in evaluation_over_seeds(sweep, result["runs"], trajectories)]
+    groups = [g for sweep in studies(sweeps) for g in evaluation_over_seeds(sweep, result["runs"], trajectories)]
     if groups:
         result["over_seeds"] = groups
     with open(os.path.join(out, "eval.json"), "w") as f:

@@ -26,7 +26,7 @@ from cmsac_jax import parallel, sweep_grid
 from cmsac_jax.config import ConfigError
 from cmsac_jax.run_dir import write_whole
 from cmsac_jax.runner import RunResult, abstract_state, score_key, train_runs
-from cmsac_jax.sweep_grid import grid
+from cmsac_jax.sweep_grid import find_seed_axis, grid
 from cmsac_jax.training import check_backend
 
 # --------------------------------------------------------------------------- memory planning
@@ -184,11 +184,6 @@ def plot_sweep(summary: dict, runs: list, path: str, phase_names: tuple[str, ...
         groups |= {run: f"{label} ({len(g['seeds'])} seeds)" if label else f"{len(g['seeds'])} seeds" for run in g["runs"]}
     plot_learning_curves({n: r.rows for n, r in zip(names, runs)}, path, phase_names,
                          trained_on={n: r.cfg.env.trajectory for n, r in zip(names, runs)}, groups=groups or None)
-
-
-def find_seed_axis(axes: Mapping[str, Any]) -> str | None:
-    """The sweep axis that sets the seed (`seed` or `train.seed`), or None."""
-    return next((a for a in axes if config_lib.axis_key(a) == "train.seed"), None)
 
 
 def _mean_and_std(values) -> tuple[float, float | None]:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-from typing import Any
+from typing import Any, Mapping
 
 from cmsac_jax import config as config_lib
 from cmsac_jax.config import ConfigError
@@ -107,3 +107,8 @@ def root_config(cfg: config_lib.Config, groups: list[tuple[tuple, list[int], con
     """What the sweep's own folder holds as config.yaml (what --resume is checked against): its one
     program's base config, or the sweep's config when it runs several programs (`programs`)."""
     return groups[0][2] if len(groups) == 1 else cfg
+
+
+def find_seed_axis(axes: Mapping[str, Any]) -> str | None:
+    """The sweep axis that sets the seed (`seed` or `train.seed`), or None."""
+    return next((a for a in axes if config_lib.axis_key(a) == "train.seed"), None)

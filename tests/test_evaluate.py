@@ -122,6 +122,39 @@ def test_a_sweep_named_twice_keeps_its_runs_apart(evaluated, tmp_path):
     assert evaluate.default_names([alone, "runs/run-001"]) == ["seeds-run-001", "run-001"]
 
 
+def test_sweeps_that_differ_only_in_their_seeds_are_summarized_as_one_study(evaluated, tmp_path):
+    """Seeds 0-1 trained in one call and 2-3 in the next: one group over the four seeds. A sweep
+    that shares a seed with them, or differs in anything else, keeps its own group."""
+    _, out, _ = evaluated
+    sweep = [a for a in evaluated_args(out) if a.endswith("seeds")][0]
+
+    def part(name, seeds, **train):
+        folder = tmp_path / name
+        shutil.copytree(sweep, folder)
+        cfg = yaml.safe_load((folder / "config.yaml").read_text())
+        cfg["sweep"]["axes"]["seed"] = seeds
+        cfg["train"].update(train)
+        (folder / "config.yaml").write_text(yaml.safe_dump(cfg))
+        return str(folder)
+
+    parts = [part("s0-1", [0, 1]), part("s2-3", [2, 3]), part("again", [1, 4]), part("longer", [5, 6], total_env_steps=3200)]
+    runs, sweeps = evaluate.expand_runs(parts)
+    studies = evaluate.studies(sweeps)
+    assert [s["sweep"] for s in studies] == ["s0-1 + s2-3", "again", "longer"]
+    assert studies[0]["axes"] == {"seed": [0, 1, 2, 3]} and len(studies[0]["runs"]) == 4
+    assert [s["sweep"] for s in sweeps] == ["s0-1", "s2-3", "again", "longer"], "the sweeps themselves unchanged"
+    # the group over the study's four seeds, from each run's own results (here: the fixture's two runs twice)
+    result = json.loads((out / "eval.json").read_text())["runs"]
+    results = {name: result[f"seeds/run-{i % 2:03d}"] for i, (name, _) in enumerate(runs)}
+    (group,) = evaluate.evaluation_over_seeds(studies[0], results, ["ellipse", "square"])
+    assert group["sweep"] == "s0-1 + s2-3" and group["seeds"] == [0, 1, 2, 3]
+    assert group["runs"] == ["s0-1/run-000", "s0-1/run-001", "s2-3/run-000", "s2-3/run-001"]
+    values = [results[r]["trajectories"]["square"]["target_reward_mean"] for r in group["runs"]]
+    np.testing.assert_allclose(group["std"]["square/target_reward"], np.std(values, ddof=1), rtol=1e-12)
+    assert evaluate.same_but_seeds(evaluate.read_run_config(parts[0])) is not None
+    assert evaluate.same_but_seeds(evaluate.read_run_config(os.path.join(parts[0], "run-000"))) is None, "no seed axis"
+
+
 def test_a_sweeps_program_folder_is_refused_with_the_sweep_to_evaluate(evaluated, tmp_path):
     _, out, _ = evaluated
     sweep = tmp_path / "algos"  # train.py's layout for an algo.name axis: program-* beside run-*

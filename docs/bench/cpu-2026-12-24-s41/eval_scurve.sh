@@ -5,6 +5,8 @@
 # disturbances on the s_curve, 100 episodes each, fixed evaluation seeds; first the final actors
 # (into $OUT/final), then each run's best/ actor (--step best, into $OUT/best). OUT (default
 # /tmp/eval41) must not exist; its eval.json, eval.md and figures are what docs/results.md cites.
+# Its eval.md and figures group each sweep's four seeds apart, as evaluate.py did when it ran; since
+# then evaluate.py joins sweeps that differ only in their seeds into one group of eight.
 cd "$(dirname "$0")/../../.."
 S=docs/bench/gpu-2026-12-24-s41/sweeps; O=${OUT:-/tmp/eval41}
 [ -e "$O" ] && { echo "$O exists: choose another OUT"; exit 1; }
