@@ -127,9 +127,14 @@ def group_tests(members: dict[str, list[dict]]) -> list[dict]:
             a, b = [m.get(key) for m in a_runs], [m.get(key) for m in b_runs]
             if None in a or None in b:
                 continue
-            t, u = stats.ttest_ind(b, a, equal_var=False), stats.mannwhitneyu(b, a)  # signed: the later group's
+            u = stats.mannwhitneyu(b, a)
+            if np.ptp(a) == 0 and np.ptp(b) == 0:  # no spread in either group (every episode 500 steps long)
+                welch = None, None  # Welch's t is undefined there: scipy warns and gives nan, or inf
+            else:
+                t = stats.ttest_ind(b, a, equal_var=False)  # signed: the later group's
+                welch = float(t.statistic), float(t.pvalue)
             out.append({"key": key, "a": first, "b": other, "mean_a": float(np.mean(a)), "mean_b": float(np.mean(b)),
-                        "welch_t": float(t.statistic), "welch_p": float(t.pvalue), "mann_whitney_u": float(u.statistic),
+                        "welch_t": welch[0], "welch_p": welch[1], "mann_whitney_u": float(u.statistic),
                         "mann_whitney_p": float(u.pvalue)})
     return out
 
@@ -229,8 +234,10 @@ def main(argv=None):
             print(f"{name}: {path}", json.dumps(m))
         print(f"{name} ({len(group)} runs)", json.dumps(group_summary(group), indent=2))
     for t in group_tests(members) if args.tests else ():
-        print(f"{t['key']}: {t['b']} {t['mean_b']:.3f} vs {t['a']} {t['mean_a']:.3f}: Welch t={t['welch_t']:.2f} "
-              f"p={t['welch_p']:.3g}; Mann-Whitney U={t['mann_whitney_u']:.0f} p={t['mann_whitney_p']:.3g}")
+        welch = ("Welch: no spread in either group" if t["welch_t"] is None
+                 else f"Welch t={t['welch_t']:.2f} p={t['welch_p']:.3g}")
+        print(f"{t['key']}: {t['b']} {t['mean_b']:.3f} vs {t['a']} {t['mean_a']:.3f}: {welch}; "
+              f"Mann-Whitney U={t['mann_whitney_u']:.0f} p={t['mann_whitney_p']:.3g}")
     if args.plot:
         plot(runs, args.plot, args.title)
         print(f"wrote {args.plot}")

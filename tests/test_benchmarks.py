@@ -77,16 +77,25 @@ def test_compare_runs_tests_each_group_against_the_first(tmp_path, capsys):
     for i, target in enumerate([0.50, 0.52, 0.54, 0.80, 0.82, 0.84, 0.9]):
         _metrics(str(tmp_path / f"run-{i}"), target, 3_000_000)
     read = lambda names: [compare_runs.summary(compare_runs.read(str(tmp_path / f"run-{i}")), 2, 4e6) for i in names]
-    tests = compare_runs.group_tests({"A": read([0, 1, 2]), "B": read([3, 4, 5]), "A again": read([0, 1, 2]),
-                                      "one": read([6])})
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # scipy's on groups without a spread: not passed on
+        tests = compare_runs.group_tests({"A": read([0, 1, 2]), "B": read([3, 4, 5]), "A again": read([0, 1, 2]),
+                                          "one": read([6])})
     target = [t for t in tests if t["key"] == "last2_mean/eval/target_reward"]
     assert [t["b"] for t in target] == ["B", "A again"], "every later group of several runs, against the first"
     higher, same = target
     assert higher["mean_b"] - higher["mean_a"] == pytest.approx(0.3) and higher["welch_t"] > 10
     assert higher["welch_p"] < 0.001 and higher["mann_whitney_p"] == pytest.approx(0.1)  # 3 vs 3: its smallest p
     assert same["welch_t"] == 0 and same["welch_p"] == 1.0 and same["mann_whitney_p"] == 1.0
+    # every run's episodes 500 steps long: Welch's t is undefined, Mann-Whitney's U is not
+    (length,) = [t for t in tests if t["key"] == "last2_mean/eval/episode_length" and t["b"] == "B"]
+    assert length["welch_t"] is None and length["welch_p"] is None and length["mann_whitney_p"] == 1.0
     compare_runs.main([f"A={tmp_path}/run-[0-2]", f"B={tmp_path}/run-[3-5]", "--last", "2", "--tests"])
-    assert "last2_mean/eval/target_reward: B 0.885 vs A 0.585: Welch t=" in capsys.readouterr().out
+    printed = capsys.readouterr().out
+    assert "last2_mean/eval/target_reward: B 0.885 vs A 0.585: Welch t=" in printed
+    assert "episode_length: B 500.000 vs A 500.000: Welch: no spread in either group; Mann-Whitney U=" in printed
     with pytest.raises(SystemExit, match=r"--tests compares groups of several runs: .*got A \(3\), B \(1\)"):
         compare_runs.main([f"A={tmp_path}/run-[0-2]", f"B={tmp_path}/run-6", "--tests"])
 
