@@ -21,7 +21,7 @@ import math
 import os
 import shutil
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -216,8 +216,6 @@ def same_but_seeds(cfg) -> str | None:
     """A sweep over seeds less its seeds: its config and its other axes, as text. Two sweeps with
     the same text are parts of one study (seeds 0-3 trained in one call, 4-7 in the next). None for
     a sweep without a seed axis."""
-    import dataclasses
-
     from cmsac_jax import config as config_lib
     from cmsac_jax.sweep_grid import find_seed_axis
 
@@ -225,8 +223,7 @@ def same_but_seeds(cfg) -> str | None:
     if seed_axis is None:
         return None
     axes = {a: () if a == seed_axis else v for a, v in cfg.sweep.axes.items()}
-    return config_lib.dump(dataclasses.replace(cfg, train=dataclasses.replace(cfg.train, seed=0),
-                                               sweep=config_lib.SweepConfig(axes=axes)))
+    return config_lib.dump(replace(cfg, train=replace(cfg.train, seed=0), sweep=config_lib.SweepConfig(axes=axes)))
 
 
 def studies(sweeps: list[dict]) -> list[dict]:
