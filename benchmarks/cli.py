@@ -48,6 +48,19 @@ def counts(text: str) -> list[int]:
     return values
 
 
+def choices(allowed) -> callable:
+    """An argparse type: comma-separated names, each one of `allowed` (in the order given)."""
+
+    def parse(text: str) -> list[str]:
+        names = [v.strip() for v in text.split(",") if v.strip()]
+        unknown = [v for v in names if v not in allowed]
+        if unknown or not names:
+            raise argparse.ArgumentTypeError(f"unknown {unknown or 'empty list'}; choose from {','.join(allowed)}")
+        return names
+
+    return parse
+
+
 def out_file(text: str) -> str:
     """An argparse type for --out: a JSON file that does not exist yet, in a folder that can be
     made. Checked before any measurement, so that no result is lost at the end, and none

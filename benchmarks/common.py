@@ -47,6 +47,16 @@ def trainer_for(path: str, sets: list[str]):
     return cfg, env, make_trainer(cfg, env), Hyperparams.from_config(cfg.algo)
 
 
+def full_replay(replay):
+    """`replay` filled with random rows, every one valid and none terminal: sampling and the
+    losses see real shapes and values."""
+    import jax.numpy as jnp
+
+    data = jax.tree.map(lambda x: jax.random.uniform(jax.random.PRNGKey(1), x.shape, x.dtype), replay.data)
+    data = data.replace(valid=jnp.ones_like(data.valid), terminated=jnp.zeros_like(data.terminated))
+    return replay.replace(data=data, size=jnp.asarray(replay.capacity, jnp.int32))
+
+
 def scan_repeats(body, repeats: int):
     """jit of `repeats` applications of `body` (carry -> carry) inside one `lax.scan`."""
     return jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=repeats)[0])

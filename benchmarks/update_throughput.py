@@ -11,10 +11,9 @@ phases are vmapped axes of one parameter pytree.
 from __future__ import annotations
 
 import jax
-import jax.numpy as jnp
 
 import cli
-from common import load_config, make_env, report, timed
+from common import full_replay, load_config, make_env, report, timed
 
 
 def main():
@@ -37,10 +36,7 @@ def main():
         trainer = make_trainer(cfg, env)
         hp = Hyperparams.from_config(cfg.algo)
         state = trainer.init(jax.random.PRNGKey(0), hp)
-        # a full buffer of random rows: sampling and the losses see real shapes and values
-        data = jax.tree.map(lambda x: jax.random.uniform(jax.random.PRNGKey(1), x.shape, x.dtype), state.replay.data)
-        data = data.replace(valid=jnp.ones_like(data.valid), terminated=jnp.zeros_like(data.terminated))
-        replay = state.replay.replace(data=data, size=jnp.asarray(state.replay.capacity, jnp.int32))
+        replay = full_replay(state.replay)
         learn = jax.jit(lambda learner, key: trainer.learn(learner, replay, key, hp)[0])
         first, best, _ = timed(learn, state.learner, jax.random.PRNGKey(2))
         rows.append({"algo": cfg.algo.name, "batch": batch, "hidden": "-".join(map(str, cfg.algo.hidden_sizes)),

@@ -74,8 +74,25 @@ class Trainer:
     actor_params: Callable[[TrainState], Params]  # the part of the state evaluation needs
     # (learner, replay, key, hp) -> (learner, metrics): one iteration's G updates (benchmarks)
     learn: Callable
+    # (learner, batch, init_obs, key, hp) -> (learner, metrics): one gradient update (benchmarks)
+    update: Callable
+    steps: "UpdateSteps"  # the parts of one update, for benchmarks that time each alone
     nets: Networks
     num_phases: int  # learner phases P (1 for MSAC)
+
+
+@dataclass(frozen=True)
+class UpdateSteps:
+    """The parts of one gradient update, in the order `update` runs them (it is made of these):
+    select (J_k and the phase), critic, actor, alpha, polyak (the target critics). Each is traced
+    under algo.matmul_precision, like the update. Benchmarks time them alone
+    (benchmarks/update_parts.py); their signatures are those of `make_trainer`'s *_step functions."""
+
+    select: Callable
+    critic: Callable
+    actor: Callable
+    alpha: Callable
+    polyak: Callable
 
 
 def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
@@ -199,38 +216,58 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
             hparams=hp,
         )
 
-    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
-        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
-        k_returns, k_critic, k_actor = jax.random.split(key, 3)
-        returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, k_returns)  # (A, P)
+    def select_step(learner: LearnerState, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
+        """J_k on the m reset states (Eq. 6) and each agent's phase (Eq. 7): (returns (A, P), phase (A,),
+        selected one-hot (A, P), phase_mask (A, P) of the critics this update trains)."""
+        returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, key)  # (A, P)
         phase = select_phase(returns, thresholds(hp), algo.violated_choice)  # (A,)
         selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
         phase_mask = selected if algo.critic_update == "selected" else jnp.ones_like(selected)
+        return returns, phase, selected, phase_mask
 
+    def critic_step(learner: LearnerState, batch: Transition, phase_mask: jax.Array, key: jax.Array, hp: Hyperparams):
+        """The critics' Adam step on Eqs. 2/3 (8 through phase_mask): (critic_params, critic_opt_state, aux)."""
         (_, critic_aux), critic_grads = jax.value_and_grad(losses.critic_loss, has_aux=True)(
             learner.critic_params, nets, learner.target_critic_params, learner.actor_params, learner.log_alpha,
-            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, k_critic, entropy_weights,
+            batch, learner_rewards(batch.phase_rewards, hp), phase_mask, hp.gamma, key, entropy_weights,
         )
         critic_steps, critic_opt = per_phase(adam.update)(critic_grads, learner.critic_opt_state)
         critic_params = jax.tree.map(lambda p, u: p - hp.critic_lr * u, learner.critic_params, critic_steps)
         # Phases left out of this update keep their parameters AND their Adam state.
         critic_params = where_copies(phase_mask > 0, critic_params, learner.critic_params)
         critic_opt = where_copies(phase_mask > 0, critic_opt, learner.critic_opt_state)
+        return critic_params, critic_opt, critic_aux
 
-        against = critic_params if algo.actor_critics == "updated" else learner.critic_params
+    def actor_step(learner: LearnerState, against: Params, batch: Transition, phase: jax.Array, key: jax.Array,
+                   hp: Hyperparams):
+        """The actors' Adam step on Eq. 1 against the critics `against`: (actor_params, actor_opt_state, aux)."""
         (_, actor_aux), actor_grads = jax.value_and_grad(losses.actor_loss, has_aux=True)(
-            learner.actor_params, nets, against, learner.log_alpha, batch, phase, k_actor
+            learner.actor_params, nets, against, learner.log_alpha, batch, phase, key
         )
         actor_steps, actor_opt = adam.update(actor_grads, learner.actor_opt_state)
         actor_params = jax.tree.map(lambda p, u: p - hp.actor_lr * u, learner.actor_params, actor_steps)
+        return actor_params, actor_opt, actor_aux
 
+    def alpha_step(learner: LearnerState, log_prob: jax.Array, batch: Transition, hp: Hyperparams):
+        """The temperatures' Adam step: (log_alpha, alpha_opt_state, aux)."""
         (_, alpha_aux), alpha_grad = jax.value_and_grad(losses.alpha_loss, has_aux=True)(
-            learner.log_alpha, actor_aux["log_prob"], batch, target_entropy
+            learner.log_alpha, log_prob, batch, target_entropy
         )
-        alpha_step, alpha_opt = adam.update(alpha_grad, learner.alpha_opt_state)
-        log_alpha = learner.log_alpha - hp.alpha_lr * alpha_step
+        step, alpha_opt = adam.update(alpha_grad, learner.alpha_opt_state)
+        return learner.log_alpha - hp.alpha_lr * step, alpha_opt, alpha_aux
 
-        target = jax.tree.map(lambda t, p: t + hp.tau * (p - t), learner.target_critic_params, critic_params)
+    def polyak_step(target_params: Params, critic_params: Params, hp: Hyperparams) -> Params:
+        return jax.tree.map(lambda t, p: t + hp.tau * (p - t), target_params, critic_params)
+
+    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
+        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
+        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+        returns, phase, selected, phase_mask = select_step(learner, init_obs, k_returns, hp)
+        critic_params, critic_opt, critic_aux = critic_step(learner, batch, phase_mask, k_critic, hp)
+        against = critic_params if algo.actor_critics == "updated" else learner.critic_params
+        actor_params, actor_opt, actor_aux = actor_step(learner, against, batch, phase, k_actor, hp)
+        log_alpha, alpha_opt, alpha_aux = alpha_step(learner, actor_aux["log_prob"], batch, hp)
+        target = polyak_step(learner.target_critic_params, critic_params, hp)
         new = LearnerState(actor_params, critic_params, target, actor_opt, critic_opt, alpha_opt, log_alpha)
 
         metrics = {
@@ -249,6 +286,8 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         return new, metrics
 
     update = _under_precision(update, precision)
+    steps = UpdateSteps(*(_under_precision(f, precision)
+                          for f in (select_step, critic_step, actor_step, alpha_step, polyak_step)))
 
     def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
         """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
@@ -363,6 +402,8 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         policy=policy,
         actor_params=lambda state: state.learner.actor_params,
         learn=learn,
+        update=update,
+        steps=steps,
         nets=nets,
         num_phases=num_phases,
     )

@@ -1,0 +1,173 @@
+r"""Where one gradient update's time goes: each part of the update alone, in the compiled loop.
+
+The profiler does not see the kernels inside XLA's CUDA graphs (docs/performance.md), so this
+times the parts instead, each as `--updates` repetitions inside one `lax.scan`, with a batch
+drawn from a full replay buffer in every repetition as the real update does. The parts are the
+trainer's own (`Trainer.steps`, which `update` is made of):
+
+  update        the real update (Trainer.update, what trainer.learn scans): every part below
+  no_select     the update with the phase fixed at the objective's (no J_k estimate)
+  select        the J_k estimate on the m reset states and the phase selection
+  critic        the critics' step: targets, loss, gradients, Adam, then the target critics' Polyak step
+  actor         the actors' step against the critics, then the temperatures' step
+  sample        drawing and gathering the batch alone
+
+Then the floor of a chain of dependent products: `--chain` products in a row per repetition,
+each relu(h @ W + b) over the 8 stacked critics' hidden width (the critics' second layer: stacks
+x batch rows x width, width x width weights). Its time per product is what one link of the
+update's longest chain of dependent kernels costs at least.
+
+A part repeated alone overlaps only with itself; in the update the parts overlap one another,
+so the parts' sum exceeds the update by what the concurrent graphs run at once. Each row keeps
+its state changing from one repetition to the next (select's reset states move by a vanishing
+amount), so that XLA cannot hoist the work out of the loop.
+
+  python benchmarks/update_parts.py --config configs/paper_ellipse_cmsac.yaml \
+      --batch-sizes 512 --updates 1000 --out runs/bench/update_parts.json
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+import cli
+from common import full_replay, load_config, make_env, report, timed
+
+PARTS = ("update", "no_select", "select", "critic", "actor", "sample")
+
+
+def part_bodies(trainer, env, cfg, replay, hp):
+    """name -> (carry, key) -> carry, one repetition of each part; and the initial carries' maker."""
+    from cmsac_jax.replay import sample
+
+    steps, batch_size = trainer.steps, cfg.algo.batch_size
+    num_agents, num_phases = env.num_agents, trainer.num_phases
+
+    def draw(key):
+        return sample(replay, key, batch_size)
+
+    def update(c, key):  # the real update on the shared reset states, as trainer.learn runs it
+        learner, init_obs = c
+        k_sample, k_update = jax.random.split(key)
+        return trainer.update(learner, draw(k_sample), init_obs, k_update, hp)[0], init_obs
+
+    def no_select(c, key):
+        learner, init_obs = c
+        k_sample, k_critic, k_actor = jax.random.split(key, 3)
+        batch = draw(k_sample)
+        phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
+        mask = jnp.ones((num_agents, num_phases))
+        critic_params, critic_opt, _ = steps.critic(learner, batch, mask, k_critic, hp)
+        against = critic_params if cfg.algo.actor_critics == "updated" else learner.critic_params
+        actor_params, actor_opt, aux = steps.actor(learner, against, batch, phase, k_actor, hp)
+        log_alpha, alpha_opt, _ = steps.alpha(learner, aux["log_prob"], batch, hp)
+        target = steps.polyak(learner.target_critic_params, critic_params, hp)
+        return learner.replace(actor_params=actor_params, critic_params=critic_params, target_critic_params=target,
+                               actor_opt_state=actor_opt, critic_opt_state=critic_opt, alpha_opt_state=alpha_opt,
+                               log_alpha=log_alpha), init_obs
+
+    def select(c, key):
+        learner, init_obs = c
+        returns, phase, _, _ = steps.select(learner, init_obs, key, hp)
+        return learner, init_obs + 1e-30 * (jnp.mean(returns) + jnp.mean(phase))
+
+    def critic(c, key):
+        learner, init_obs = c
+        k_sample, k_critic = jax.random.split(key)
+        mask = jnp.ones((num_agents, num_phases))
+        critic_params, critic_opt, _ = steps.critic(learner, draw(k_sample), mask, k_critic, hp)
+        target = steps.polyak(learner.target_critic_params, critic_params, hp)
+        return learner.replace(critic_params=critic_params, critic_opt_state=critic_opt,
+                               target_critic_params=target), init_obs
+
+    def actor(c, key):
+        learner, init_obs = c
+        k_sample, k_actor = jax.random.split(key)
+        batch = draw(k_sample)
+        phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
+        actor_params, actor_opt, aux = steps.actor(learner, learner.critic_params, batch, phase, k_actor, hp)
+        log_alpha, alpha_opt, _ = steps.alpha(learner, aux["log_prob"], batch, hp)
+        return learner.replace(actor_params=actor_params, actor_opt_state=actor_opt, alpha_opt_state=alpha_opt,
+                               log_alpha=log_alpha), init_obs
+
+    def sample_only(c, key):
+        learner, init_obs = c
+        batch = draw(key)
+        return learner, init_obs + 1e-30 * jnp.mean(batch.obs)
+
+    return {"update": update, "no_select": no_select, "select": select, "critic": critic, "actor": actor,
+            "sample": sample_only}
+
+
+def scanned(body, repeats: int):
+    """jit of `repeats` repetitions of body(carry, key) -> carry inside one lax.scan, a key each."""
+    return jax.jit(lambda c, key: jax.lax.scan(lambda c, k: (body(c, k), None), c,
+                                               jax.random.split(key, repeats))[0])
+
+
+def product_chain(stacks: int, rows: int, width: int, length: int, repeats: int):
+    """(timed function, its arguments): `repeats` x `length` dependent relu(h @ W + b) products."""
+    keys = jax.random.split(jax.random.PRNGKey(3), 3)
+    w = jax.random.normal(keys[0], (length, stacks, width, width)) / jnp.sqrt(width)
+    b = 0.01 * jax.random.normal(keys[1], (length, stacks, 1, width))
+    h = jax.random.normal(keys[2], (stacks, rows, width))
+
+    def body(h, _):
+        for i in range(length):
+            h = jax.nn.relu(jnp.einsum("sbi,sio->sbo", h, w[i]) + b[i])
+        return h / (1.0 + jnp.max(jnp.abs(h))), None  # bounded over the repetitions
+
+    fn = jax.jit(lambda h, w, b: jax.lax.scan(body, h, None, length=repeats)[0])
+    return fn, (h, w, b)
+
+
+def main():
+    ap = cli.parser(__doc__)
+    ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--batch-sizes", type=cli.counts, default="512",
+                    help="comma-separated algo.batch_size values, one set of rows each")
+    ap.add_argument("--updates", type=cli.positive, default=1000, help="repetitions per timed call (one lax.scan)")
+    ap.add_argument("--parts", type=cli.choices(PARTS), default=",".join(PARTS),
+                    help=f"comma-separated parts to time, of {','.join(PARTS)}")
+    ap.add_argument("--chain", type=cli.nonnegative, default=16,
+                    help="dependent products per repetition in the product-chain row (0: no such row)")
+    ap.add_argument("--out", default=None)
+    args = ap.parse_args()
+    cli.refuse_own_keys(args.set, {"algo.batch_size": "--batch-sizes", "train.updates_per_step": None,
+                                   "train.buffer_capacity": None, "train.num_envs": None})
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    rows = []
+    for batch in args.batch_sizes:
+        cfg = load_config(args.config, args.set + [f"algo.batch_size={batch}", "train.updates_per_step=1",
+                                                   "train.buffer_capacity=100000", "train.num_envs=64"])
+        env = make_env(cfg)
+        trainer = make_trainer(cfg, env)
+        hp = Hyperparams.from_config(cfg.algo)
+        state = trainer.init(jax.random.PRNGKey(0), hp)
+        replay = full_replay(state.replay)
+        init_obs = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(4), cfg.algo.num_init_states)).obs
+        bodies = part_bodies(trainer, env, cfg, replay, hp)
+        base = None
+        for name in args.parts:
+            first, best, _ = timed(scanned(bodies[name], args.updates), (state.learner, init_obs),
+                                   jax.random.PRNGKey(2))
+            us = 1e6 * best / args.updates
+            base = us if name == "update" else base
+            rows.append({"batch": batch, "part": name, "us_per_update": us, "updates_per_s": 1e6 / us,
+                         "vs_update": us / base if base else None, "compile_s": first - best})
+        if args.chain:
+            width = cfg.algo.hidden_sizes[-1]
+            stacks = env.num_agents * trainer.num_phases * 2
+            fn, fn_args = product_chain(stacks, batch, width, args.chain, args.updates)
+            first, best, _ = timed(fn, *fn_args)
+            us = 1e6 * best / (args.updates * args.chain)
+            rows.append({"batch": batch, "part": f"product x{args.chain} ({stacks}x{batch}x{width})",
+                         "us_per_update": us * args.chain, "us_per_product": us, "compile_s": first - best})
+    report("Parts of one C-MSAC gradient update, each alone in a compiled loop", rows, args.out)
+
+
+if __name__ == "__main__":
+    cli.run(main)
