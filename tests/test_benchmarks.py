@@ -238,7 +238,10 @@ def test_bad_benchmark_arguments_are_refused_before_any_measurement(tmp_path):
     import cli
 
     assert cli.counts("256,512") == [256, 512] and cli.positive("3") == 3 and cli.nonnegative("0") == 0
+    assert cli.choices(("a", "b"))("b,a") == ["b", "a"]
     for parse, text, message in [(cli.counts, "0", "every value must be > 0"), (cli.counts, "2,x", "such as 256,512"),
+                                 (cli.choices(("a", "b")), "a,c", r"unknown \['c'\]; choose from a,b"),
+                                 (cli.choices(("a", "b")), ",", "unknown empty list"),
                                  (cli.positive, "-1", "expected an integer > 0, got -1"),
                                  (cli.nonnegative, "-1", "expected an integer >= 0")]:
         with pytest.raises(argparse.ArgumentTypeError, match=message):
