@@ -47,6 +47,11 @@ def part_bodies(trainer, env, cfg, replay, hp):
     def draw(key):
         return sample(replay, key, batch_size)
 
+    # the objective's phase for every agent, and the critics that algo.critic_update trains then
+    phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
+    mask = jax.nn.one_hot(phase, num_phases)
+    mask = mask if cfg.algo.critic_update == "selected" else jnp.ones_like(mask)
+
     def update(c, key):  # the real update on the shared reset states, as trainer.learn runs it
         learner, init_obs = c
         k_sample, k_update = jax.random.split(key)
@@ -56,8 +61,6 @@ def part_bodies(trainer, env, cfg, replay, hp):
         learner, init_obs = c
         k_sample, k_critic, k_actor = jax.random.split(key, 3)
         batch = draw(k_sample)
-        phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
-        mask = jnp.ones((num_agents, num_phases))
         critic_params, critic_opt, _ = steps.critic(learner, batch, mask, k_critic, hp)
         against = critic_params if cfg.algo.actor_critics == "updated" else learner.critic_params
         actor_params, actor_opt, aux = steps.actor(learner, against, batch, phase, k_actor, hp)
@@ -69,13 +72,12 @@ def part_bodies(trainer, env, cfg, replay, hp):
 
     def select(c, key):
         learner, init_obs = c
-        returns, phase, _, _ = steps.select(learner, init_obs, key, hp)
-        return learner, init_obs + 1e-30 * (jnp.mean(returns) + jnp.mean(phase))
+        returns, chosen, _, _ = steps.select(learner, init_obs, key, hp)
+        return learner, init_obs + 1e-30 * (jnp.mean(returns) + jnp.mean(chosen))
 
     def critic(c, key):
         learner, init_obs = c
         k_sample, k_critic = jax.random.split(key)
-        mask = jnp.ones((num_agents, num_phases))
         critic_params, critic_opt, _ = steps.critic(learner, draw(k_sample), mask, k_critic, hp)
         target = steps.polyak(learner.target_critic_params, critic_params, hp)
         return learner.replace(critic_params=critic_params, critic_opt_state=critic_opt,
@@ -85,7 +87,6 @@ def part_bodies(trainer, env, cfg, replay, hp):
         learner, init_obs = c
         k_sample, k_actor = jax.random.split(key)
         batch = draw(k_sample)
-        phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
         actor_params, actor_opt, aux = steps.actor(learner, learner.critic_params, batch, phase, k_actor, hp)
         log_alpha, alpha_opt, _ = steps.alpha(learner, aux["log_prob"], batch, hp)
         return learner.replace(actor_params=actor_params, actor_opt_state=actor_opt, alpha_opt_state=alpha_opt,
