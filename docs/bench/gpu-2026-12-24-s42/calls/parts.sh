@@ -1,5 +1,5 @@
 # Session 42: where one update's time goes under the concurrent CUDA graphs, part by part
-# (benchmarks/update_parts.py at batch 512 and 128), the update's batch scaling under the graphs,
+# (benchmarks/update_parts.py at batch sizes B, default 512,128), the update's batch scaling under the graphs,
 # then, in what is left of T seconds (default 590), the Pallas kernels' test with session 41's
 # tolerance and the parts at 512 under XLA's serial defaults. Carry .whl; outputs under $OUT.
 t0=$(date +%s); T=${T:-590}
@@ -9,7 +9,7 @@ left() { echo $(( T - 5 - $(date +%s) + t0 )); }
 quiet() { grep -v "import warp\|mujoco_warp"; }
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
 paper=configs/paper_ellipse_cmsac.yaml
-timeout 200 python3 benchmarks/update_parts.py --config $paper --batch-sizes 512,128 --updates 1000 --chain 16 \
+timeout 200 python3 benchmarks/update_parts.py --config $paper --batch-sizes ${B:-512,128} --updates 1000 --chain 16 \
   --out $OUT/update_parts.json 2>&1 | quiet | tee $OUT/update_parts.txt
 echo "at $(( $(date +%s) - t0 )) s"
 timeout 100 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 128,256,512,1024 --updates 1000 \
