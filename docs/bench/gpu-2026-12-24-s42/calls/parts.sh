@@ -10,7 +10,7 @@ left() { echo $(( T - 5 - $(date +%s) + t0 )); }
 quiet() { grep -v "import warp\|mujoco_warp"; }
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv | tee $OUT/gpu.txt
 paper=configs/paper_ellipse_cmsac.yaml
-timeout 200 python3 benchmarks/update_parts.py --config $paper --batch-sizes ${B:-512,128} --updates 1000 --chain 16 \
+timeout $(( $(left) < 200 ? $(left) : 200 )) python3 benchmarks/update_parts.py --config $paper --batch-sizes ${B:-512,128} --updates 1000 --chain 16 \
   --out $OUT/update_parts.json 2>&1 | quiet | tee $OUT/update_parts.txt
 echo "at $(( $(date +%s) - t0 )) s"
 [[ ${SCALING:-1} == 1 ]] && timeout 100 python3 benchmarks/update_throughput.py --config $paper --batch-sizes 128,256,512,1024 --updates 1000 \
