@@ -57,6 +57,20 @@ def full_replay(replay):
     return replay.replace(data=data, size=jnp.asarray(replay.capacity, jnp.int32))
 
 
+def update_setup(path: str, sets: list[str], batch: int, updates_per_step: int):
+    """(cfg, env, trainer, hyperparams, state, replay) for timing updates alone: the config at
+    `batch` rows and `updates_per_step`, 64 copies, and a full 100,000-row buffer (`full_replay`)."""
+    from cmsac_jax.training import Hyperparams, make_trainer
+
+    cfg = load_config(path, list(sets) + [f"algo.batch_size={batch}", f"train.updates_per_step={updates_per_step}",
+                                          "train.buffer_capacity=100000", "train.num_envs=64"])
+    env = make_env(cfg)
+    trainer = make_trainer(cfg, env)
+    hp = Hyperparams.from_config(cfg.algo)
+    state = trainer.init(jax.random.PRNGKey(0), hp)
+    return cfg, env, trainer, hp, state, full_replay(state.replay)
+
+
 def scan_repeats(body, repeats: int):
     """jit of `repeats` applications of `body` (carry -> carry) inside one `lax.scan`."""
     return jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=repeats)[0])

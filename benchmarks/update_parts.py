@@ -32,7 +32,7 @@ import jax
 import jax.numpy as jnp
 
 import cli
-from common import full_replay, load_config, make_env, report, timed
+from common import report, timed, update_setup
 
 PARTS = ("update", "no_select", "select", "critic", "actor", "sample")
 
@@ -138,17 +138,9 @@ def main():
     args = ap.parse_args()
     cli.refuse_own_keys(args.set, {"algo.batch_size": "--batch-sizes", "train.updates_per_step": None,
                                    "train.buffer_capacity": None, "train.num_envs": None})
-    from cmsac_jax.training import Hyperparams, make_trainer
-
     rows = []
     for batch in args.batch_sizes:
-        cfg = load_config(args.config, args.set + [f"algo.batch_size={batch}", "train.updates_per_step=1",
-                                                   "train.buffer_capacity=100000", "train.num_envs=64"])
-        env = make_env(cfg)
-        trainer = make_trainer(cfg, env)
-        hp = Hyperparams.from_config(cfg.algo)
-        state = trainer.init(jax.random.PRNGKey(0), hp)
-        replay = full_replay(state.replay)
+        cfg, env, trainer, hp, state, replay = update_setup(args.config, args.set, batch, 1)
         init_obs = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(4), cfg.algo.num_init_states)).obs
         bodies = part_bodies(trainer, env, cfg, replay, hp)
         base = None

@@ -13,7 +13,7 @@ from __future__ import annotations
 import jax
 
 import cli
-from common import full_replay, load_config, make_env, report, timed
+from common import report, timed, update_setup
 
 
 def main():
@@ -26,17 +26,9 @@ def main():
     args = ap.parse_args()
     cli.refuse_own_keys(args.set, {"algo.batch_size": "--batch-sizes", "train.updates_per_step": "--updates",
                                    "train.buffer_capacity": None, "train.num_envs": None})
-    from cmsac_jax.training import Hyperparams, make_trainer
-
     rows = []
     for batch in args.batch_sizes:
-        cfg = load_config(args.config, args.set + [f"algo.batch_size={batch}", f"train.updates_per_step={args.updates}",
-                                                   "train.buffer_capacity=100000", "train.num_envs=64"])
-        env = make_env(cfg)
-        trainer = make_trainer(cfg, env)
-        hp = Hyperparams.from_config(cfg.algo)
-        state = trainer.init(jax.random.PRNGKey(0), hp)
-        replay = full_replay(state.replay)
+        cfg, env, trainer, hp, state, replay = update_setup(args.config, args.set, batch, args.updates)
         learn = jax.jit(lambda learner, key: trainer.learn(learner, replay, key, hp)[0])
         first, best, _ = timed(learn, state.learner, jax.random.PRNGKey(2))
         rows.append({"algo": cfg.algo.name, "batch": batch, "hidden": "-".join(map(str, cfg.algo.hidden_sizes)),
