@@ -18,9 +18,11 @@ x batch rows x width, width x width weights). Its time per product is what one l
 update's longest chain of dependent kernels costs at least.
 
 A part repeated alone overlaps only with itself; in the update the parts overlap one another,
-so the parts' sum exceeds the update by what the concurrent graphs run at once. Each row keeps
-its state changing from one repetition to the next (select's reset states move by a vanishing
-amount), so that XLA cannot hoist the work out of the loop.
+so the parts' sum exceeds the update by what the concurrent graphs run at once. The sum is a row
+of its own: select + critic + actor - sample, since the critic and actor rows draw a batch each
+where the update draws one. Each row changes its own state from one repetition to the next
+(select's reset states move by a vanishing amount), so that XLA cannot hoist its work out of the
+loop; the networks a part does not train stay fixed, and work on their weights alone may be.
 
   python benchmarks/update_parts.py --config configs/paper_ellipse_cmsac.yaml \
       --batch-sizes 512 --updates 1000 --out runs/bench/update_parts.json
@@ -35,6 +37,8 @@ import cli
 from common import report, timed, update_setup
 
 PARTS = ("update", "no_select", "select", "critic", "actor", "sample")
+# the update is made of these: critic and actor each draw a batch, where the update draws one
+SUMMED = ("select", "critic", "actor", "sample")
 
 
 def part_bodies(trainer, env, cfg, replay, hp):
@@ -143,7 +147,7 @@ def main():
         cfg, env, trainer, hp, state, replay = update_setup(args.config, args.set, batch, 1)
         init_obs = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(4), cfg.algo.num_init_states)).obs
         bodies = part_bodies(trainer, env, cfg, replay, hp)
-        base = None
+        base, times = None, {}
         for name in args.parts:
             first, best, _ = timed(scanned(bodies[name], args.updates), (state.learner, init_obs),
                                    jax.random.PRNGKey(2))
@@ -151,6 +155,11 @@ def main():
             base = us if name == "update" else base
             rows.append({"batch": batch, "part": name, "us_per_update": us, "updates_per_s": 1e6 / us,
                          "vs_update": us / base if base else None, "compile_s": first - best})
+            times[name] = us
+        if all(p in times for p in SUMMED):  # the parts' sum against the update: above 1, they overlap there
+            us = times["select"] + times["critic"] + times["actor"] - times["sample"]
+            rows.append({"batch": batch, "part": "select+critic+actor-sample", "us_per_update": us,
+                         "vs_update": us / base if base else None})
         if args.chain:
             width = cfg.algo.hidden_sizes[-1]
             stacks = env.num_agents * trainer.num_phases * 2
