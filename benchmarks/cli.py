@@ -48,7 +48,7 @@ def counts(text: str) -> list[int]:
     return values
 
 
-def choices(allowed) -> callable:
+def choices(allowed):
     """An argparse type: comma-separated names, each one of `allowed` (in the order given)."""
 
     def parse(text: str) -> list[str]:

@@ -76,7 +76,7 @@ class Trainer:
     learn: Callable
     # (learner, batch, init_obs, key, hp) -> (learner, metrics): one gradient update (benchmarks)
     update: Callable
-    steps: "UpdateSteps"  # the parts of one update, for benchmarks that time each alone
+    steps: UpdateSteps  # the parts of one update, for benchmarks that time each alone
     nets: Networks
     num_phases: int  # learner phases P (1 for MSAC)
 
@@ -257,6 +257,7 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         return learner.log_alpha - hp.alpha_lr * step, alpha_opt, alpha_aux
 
     def polyak_step(target_params: Params, critic_params: Params, hp: Hyperparams) -> Params:
+        """The target critics moved a fraction tau toward the critics."""
         return jax.tree.map(lambda t, p: t + hp.tau * (p - t), target_params, critic_params)
 
     def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
