@@ -806,7 +806,8 @@ def evaluation_over_seeds(sweep: dict, runs: dict, trajectories: list[str]) -> l
     setting of its other axes: the mean and sample std over seeds of each path's mean target
     reward, lift reward and on-target ratio, and of the target reward at each disturbance
     magnitude. Empty without a seed axis of two seeds or more."""
-    from cmsac_jax.sweep import find_seed_axis, over_seeds
+    from cmsac_jax.sweep import over_seeds
+    from cmsac_jax.sweep_grid import find_seed_axis
 
     seed_axis = find_seed_axis(sweep["axes"])
     if seed_axis is None or len(sweep["axes"][seed_axis]) < 2:

@@ -58,15 +58,12 @@ def full_replay(replay):
 
 
 def update_setup(path: str, sets: list[str], batch: int, updates_per_step: int):
-    """(cfg, env, trainer, hyperparams, state, replay) for timing updates alone: the config at
-    `batch` rows and `updates_per_step`, 64 copies, and a full 100,000-row buffer (`full_replay`)."""
-    from cmsac_jax.training import Hyperparams, make_trainer
-
-    cfg = load_config(path, list(sets) + [f"algo.batch_size={batch}", f"train.updates_per_step={updates_per_step}",
-                                          "train.buffer_capacity=100000", "train.num_envs=64"])
-    env = make_env(cfg)
-    trainer = make_trainer(cfg, env)
-    hp = Hyperparams.from_config(cfg.algo)
+    """`trainer_for`'s (cfg, env, trainer, hyperparams), then the initial state and a full replay
+    (`full_replay`), for timing updates alone: the config at `batch` rows and `updates_per_step`,
+    64 copies and a 100,000-row buffer."""
+    cfg, env, trainer, hp = trainer_for(path, list(sets) + [
+        f"algo.batch_size={batch}", f"train.updates_per_step={updates_per_step}", "train.buffer_capacity=100000",
+        "train.num_envs=64"])
     state = trainer.init(jax.random.PRNGKey(0), hp)
     return cfg, env, trainer, hp, state, full_replay(state.replay)
 

@@ -42,7 +42,7 @@ SUMMED = ("select", "critic", "actor", "sample")
 
 
 def part_bodies(trainer, env, cfg, replay, hp):
-    """name -> (carry, key) -> carry, one repetition of each part; and the initial carries' maker."""
+    """name -> (carry, key) -> carry: one repetition of each part; a carry is (learner, reset states' obs)."""
     from cmsac_jax.replay import sample
 
     steps, batch_size = trainer.steps, cfg.algo.batch_size
@@ -53,8 +53,7 @@ def part_bodies(trainer, env, cfg, replay, hp):
 
     # the objective's phase for every agent, and the critics that algo.critic_update trains then
     phase = jnp.full((num_agents,), num_phases - 1, jnp.int32)
-    mask = jax.nn.one_hot(phase, num_phases)
-    mask = mask if cfg.algo.critic_update == "selected" else jnp.ones_like(mask)
+    _, mask = steps.phase_masks(phase)
 
     def update(c, key):  # the real update on the shared reset states, as trainer.learn runs it
         learner, init_obs = c
@@ -64,15 +63,7 @@ def part_bodies(trainer, env, cfg, replay, hp):
     def no_select(c, key):
         learner, init_obs = c
         k_sample, k_critic, k_actor = jax.random.split(key, 3)
-        batch = draw(k_sample)
-        critic_params, critic_opt, _ = steps.critic(learner, batch, mask, k_critic, hp)
-        against = critic_params if cfg.algo.actor_critics == "updated" else learner.critic_params
-        actor_params, actor_opt, aux = steps.actor(learner, against, batch, phase, k_actor, hp)
-        log_alpha, alpha_opt, _ = steps.alpha(learner, aux["log_prob"], batch, hp)
-        target = steps.polyak(learner.target_critic_params, critic_params, hp)
-        return learner.replace(actor_params=actor_params, critic_params=critic_params, target_critic_params=target,
-                               actor_opt_state=actor_opt, critic_opt_state=critic_opt, alpha_opt_state=alpha_opt,
-                               log_alpha=log_alpha), init_obs
+        return steps.after_select(learner, draw(k_sample), phase, mask, k_critic, k_actor, hp)[0], init_obs
 
     def select(c, key):
         learner, init_obs = c

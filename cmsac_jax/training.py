@@ -84,11 +84,14 @@ class Trainer:
 @dataclass(frozen=True)
 class UpdateSteps:
     """The parts of one gradient update, in the order `update` runs them (it is made of these):
-    select (J_k and the phase), critic, actor, alpha, polyak (the target critics). Each is traced
-    under algo.matmul_precision, like the update. Benchmarks time them alone
-    (benchmarks/update_parts.py); their signatures are those of `make_trainer`'s *_step functions."""
+    select (J_k and the phase, with its `phase_masks`), then `after_select`, which is critic, actor,
+    alpha and polyak (the target critics). Each is traced under algo.matmul_precision, like the
+    update. Benchmarks time them alone (benchmarks/update_parts.py); their signatures are those of
+    `make_trainer`'s functions of these names (`select_step`, `critic_step`, ...)."""
 
     select: Callable
+    phase_masks: Callable
+    after_select: Callable
     critic: Callable
     actor: Callable
     alpha: Callable
@@ -216,14 +219,18 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
             hparams=hp,
         )
 
+    def phase_masks(phase: jax.Array):
+        """Each agent's phase (A,) -> (selected one-hot (A, P), phase_mask (A, P) of the critics an
+        update trains, as algo.critic_update says)."""
+        selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
+        return selected, selected if algo.critic_update == "selected" else jnp.ones_like(selected)
+
     def select_step(learner: LearnerState, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
         """J_k on the m reset states (Eq. 6) and each agent's phase (Eq. 7): (returns (A, P), phase (A,),
-        selected one-hot (A, P), phase_mask (A, P) of the critics this update trains)."""
+        and its `phase_masks`)."""
         returns = estimate_returns(nets, learner.critic_params, learner.actor_params, init_obs, key)  # (A, P)
         phase = select_phase(returns, thresholds(hp), algo.violated_choice)  # (A,)
-        selected = jax.nn.one_hot(phase, num_phases)  # (A, P)
-        phase_mask = selected if algo.critic_update == "selected" else jnp.ones_like(selected)
-        return returns, phase, selected, phase_mask
+        return (returns, phase, *phase_masks(phase))
 
     def critic_step(learner: LearnerState, batch: Transition, phase_mask: jax.Array, key: jax.Array, hp: Hyperparams):
         """The critics' Adam step on Eqs. 2/3 (8 through phase_mask): (critic_params, critic_opt_state, aux)."""
@@ -260,16 +267,23 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         """The target critics moved a fraction tau toward the critics."""
         return jax.tree.map(lambda t, p: t + hp.tau * (p - t), target_params, critic_params)
 
-    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
-        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
-        k_returns, k_critic, k_actor = jax.random.split(key, 3)
-        returns, phase, selected, phase_mask = select_step(learner, init_obs, k_returns, hp)
+    def after_select(learner: LearnerState, batch: Transition, phase: jax.Array, phase_mask: jax.Array,
+                     k_critic: jax.Array, k_actor: jax.Array, hp: Hyperparams):
+        """The update once the phase is chosen: critic, actor, alpha, polyak, in that order:
+        (the new learner, (critic aux, actor aux, alpha aux))."""
         critic_params, critic_opt, critic_aux = critic_step(learner, batch, phase_mask, k_critic, hp)
         against = critic_params if algo.actor_critics == "updated" else learner.critic_params
         actor_params, actor_opt, actor_aux = actor_step(learner, against, batch, phase, k_actor, hp)
         log_alpha, alpha_opt, alpha_aux = alpha_step(learner, actor_aux["log_prob"], batch, hp)
         target = polyak_step(learner.target_critic_params, critic_params, hp)
         new = LearnerState(actor_params, critic_params, target, actor_opt, critic_opt, alpha_opt, log_alpha)
+        return new, (critic_aux, actor_aux, alpha_aux)
+
+    def update(learner: LearnerState, batch: Transition, init_obs: jax.Array, key: jax.Array, hp: Hyperparams):
+        """One gradient update: estimate_returns, select_phase, critic, actor, alpha, polyak."""
+        k_returns, k_critic, k_actor = jax.random.split(key, 3)
+        returns, phase, selected, phase_mask = select_step(learner, init_obs, k_returns, hp)
+        new, (critic_aux, actor_aux, alpha_aux) = after_select(learner, batch, phase, phase_mask, k_critic, k_actor, hp)
 
         metrics = {
             "loss/critic": critic_aux["loss/critic"],
@@ -278,7 +292,7 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
             "q/mean": critic_aux["q/mean"],
             "entropy": alpha_aux["entropy"],
         }
-        alpha = jnp.exp(log_alpha)
+        alpha = jnp.exp(new.log_alpha)
         metrics.update({f"alpha/agent{i}": alpha[i] for i in range(num_agents)})
         mean_returns, fraction = jnp.mean(returns, axis=0), jnp.mean(selected, axis=0)
         for k in range(num_phases):
@@ -287,8 +301,8 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         return new, metrics
 
     update = _under_precision(update, precision)
-    steps = UpdateSteps(*(_under_precision(f, precision)
-                          for f in (select_step, critic_step, actor_step, alpha_step, polyak_step)))
+    steps = UpdateSteps(*(_under_precision(f, precision) for f in (
+        select_step, phase_masks, after_select, critic_step, actor_step, alpha_step, polyak_step)))
 
     def learn(learner: LearnerState, replay: ReplayBuffer, key: jax.Array, hp: Hyperparams):
         """updates_per_step updates; the m reset states for estimate_returns are drawn once here."""
