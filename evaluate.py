@@ -556,7 +556,7 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from cmsac_jax.figures import save_with_legends_below
+    from cmsac_jax.figures import panel_grid, save_with_legends_below
     from cmsac_jax.runner import plot_learning_curves
 
     files = []
@@ -568,9 +568,9 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
     # one colour per run or group in every figure, as the learning curves give them (in run order)
     colors = {label: f"C{i % 10}" for i, label in enumerate(members)}
     trajs = list(next(iter(runs.values()))["trajectories"])
-    fig, axes = plt.subplots(1, len(trajs), figsize=(4 * len(trajs), 3.2), squeeze=False)
+    fig, axes = panel_grid(len(trajs), 4.2, 3.2)
     bins = np.linspace(0, 1, 21)
-    for ax, t in zip(axes[0], trajs):
+    for ax, t in zip(axes, trajs):
         # a group's episodes pooled, counted per run; several runs' or groups' bars side by side in each bin,
         # so that no bar hides another or blends into a colour of no legend entry
         ratios = [np.concatenate([runs[n]["trajectories"][t]["on_target_ratio"] for n in names])
@@ -582,7 +582,7 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
         ax.set_xlabel("on-target ratio")
         ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes per run (a group's pooled)")
     files.append(os.path.join(out, "on_target_hist.png"))
-    save_with_legends_below(fig, axes[0], files[-1], vector=True)
+    save_with_legends_below(fig, axes, files[-1], vector=True)
 
     if any(r["robustness"] for r in runs.values()):
         fig, ax = plt.subplots(figsize=(5, 3.4))

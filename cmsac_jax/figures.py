@@ -6,6 +6,23 @@ import os
 from typing import Any, Sequence
 
 
+LEGEND_FONTSIZE = 8
+
+
+def panel_grid(count: int, width: float, height: float) -> tuple[Any, list[Any]]:
+    """A figure of `count` panels of width x height inches, two a row: a grid that a paper's full
+    page width takes at a readable size (four in a row made a 16- to 20-inch figure). The
+    spare slot of an odd count is left empty. Returns the figure and its panels in order."""
+    import matplotlib.pyplot as plt
+
+    cols = min(count, 2)
+    rows = -(-count // cols)
+    fig, grid = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
+    for spare in grid.ravel()[count:]:
+        spare.remove()
+    return fig, list(grid.ravel()[:count])
+
+
 def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int = 110, vector: bool = False) -> None:
     """Lays the figure out and puts its legends below the panels, where they hide no curve, bar or
     label, then saves it with the legends inside the image and closes it. `vector`: also as a PDF
@@ -15,23 +32,30 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     Panels whose labelled artists are the same (the histograms of every path) share one legend
     under the whole figure. Otherwise each panel that has labelled artists gets its own, under its x
     label and tick labels, in two columns past two entries, or in one where two would be wider
-    than the panel (and so run into its neighbour's)."""
+    than the panel (and so run into its neighbour's). Matplotlib's constrained layout then makes
+    room for them, so a panel in a grid's next row starts below the legends above it."""
     import matplotlib.pyplot as plt
+    from matplotlib.transforms import ScaledTranslation
 
-    fig.tight_layout()
+    fig.set_layout_engine("constrained")
+    fig.canvas.draw()  # lays the panels out: where their x labels end
     labelled = [(ax, *ax.get_legend_handles_labels()) for ax in axes]
     labelled = [(ax, handles, labels) for ax, handles, labels in labelled if handles]
-    style = dict(fontsize=7, loc="upper center", frameon=False)
+    style = dict(fontsize=LEGEND_FONTSIZE, loc="upper center", frameon=False)
     if len(labelled) > 1 and all(labels == labelled[0][2] for _, _, labels in labelled):
-        bottom = min(ax.get_tightbbox().y0 for ax in axes)  # display units: the lowest tick or x label
-        y = fig.transFigure.inverted().transform((0.0, bottom))[1]
-        fig.legend(labelled[0][1], labelled[0][2], bbox_to_anchor=(0.5, y - 0.01), ncol=min(len(labelled[0][2]), 4),
-                   **style)
+        for ncol in range(min(len(labelled[0][2]), 4), 0, -1):  # as many columns as the figure's width holds
+            legend = fig.legend(labelled[0][1], labelled[0][2], ncol=ncol, **{**style, "loc": "outside lower center"})
+            if ncol == 1 or legend.get_window_extent().width <= fig.bbox.width:
+                break
+            legend.remove()
     else:
         for ax, handles, labels in labelled:
-            y = ax.transAxes.inverted().transform((0.0, ax.get_tightbbox().y0))[1]
+            # anchored a fixed distance (inches) under its tick and x labels, so it stays there
+            # as the layout resizes the panel
+            below = (ax.get_window_extent().y0 - ax.get_tightbbox().y0) / fig.dpi + 0.03
+            anchor = ax.transAxes + ScaledTranslation(0, -below, fig.dpi_scale_trans)
             for ncol in ((2, 1) if len(handles) > 2 else (1,)):
-                legend = ax.legend(handles, labels, bbox_to_anchor=(0.5, y - 0.02), ncol=ncol, **style)
+                legend = ax.legend(handles, labels, bbox_to_anchor=(0.5, 0), bbox_transform=anchor, ncol=ncol, **style)
                 if legend.get_window_extent().width <= ax.get_window_extent().width:
                     break
     fig.savefig(path, dpi=dpi, bbox_inches="tight")

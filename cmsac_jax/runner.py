@@ -624,7 +624,6 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.ticker import EngFormatter, MaxNLocator
 
     panels = [
@@ -673,7 +672,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         return [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
                 and (not k.startswith("eval/") or r.get("eval/env_steps", r["env_steps"]) == r["env_steps"])]
 
-    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.6))
+    fig, axes = figures.panel_grid(len(panels), 4.8, 3.5)
     for ax, (prefix, title) in zip(axes, panels):
         for name, rows in runs.items():
             if prefix == "eval/variants":

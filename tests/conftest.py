@@ -48,3 +48,17 @@ def smoke_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs") / "smoke"
     proc = run_cli("train.py", "--config", "configs/smoke.yaml", "--out", str(out), "--no-progress", check=True)
     return out, proc
+
+
+@pytest.fixture
+def saved_figures(monkeypatch):
+    """The figures that the code under test saves, in order: drawn (and so laid out) as saving
+    draws them, but written nowhere, and no PDF either (whose 72 dpi drawing would leave the texts'
+    extents in other units than the legends'). Closing a figure keeps what its drawing placed."""
+    import matplotlib.backend_bases
+    import matplotlib.figure
+
+    figures = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: (fig.canvas.draw(), figures.append(fig)))
+    monkeypatch.setattr(matplotlib.backend_bases.FigureCanvasBase, "print_figure", lambda *a, **k: None)
+    return figures

@@ -460,13 +460,10 @@ def test_a_checkpoint_that_does_not_match_its_config_is_refused(smoke_run, tmp_p
     assert "its actor does not fit this config" in err and "checkpoint has float32[" in err, err
 
 
-def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, monkeypatch):
-    import matplotlib.figure
-
+def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, saved_figures):
     from cmsac_jax.runner import plot_learning_curves
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     rows = [{"env_steps": s, "eval/return_phase1": 0.1 * s, "eval/square/return_phase1": 0.05 * s} for s in (1, 2)]
     plot_learning_curves({"a": rows, "b": rows}, str(tmp_path / "c.png"), ("lift", "target"),
                          trained_on={"a": "ellipse", "b": "circle"})
@@ -474,13 +471,10 @@ def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, mon
     assert legend == ["a: ellipse (trained on)", "a: square", "b: circle (trained on)", "b: square"]
 
 
-def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, monkeypatch):
-    import matplotlib.figure
-
+def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, saved_figures):
     from cmsac_jax.runner import plot_learning_curves
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     entry = lambda ratio, reward: {"trajectories": {"ellipse": {"on_target_ratio": [ratio, ratio]}}, "trained_on": "ellipse",
                                    "robustness": [{"magnitude": 0.0, "target_reward_mean": reward, "target_reward_std": 0.1}]}
     runs = {"alone": entry(0.9, 0.9), "seeds/run-000": entry(0.2, 0.5), "seeds/run-001": entry(0.2, 0.7)}
@@ -517,14 +511,12 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, mon
         assert ax.get_legend().get_window_extent().y1 <= ax.xaxis.label.get_window_extent().y0
 
 
-def test_a_group_keeps_one_colour_in_every_figure(tmp_path, monkeypatch):
+def test_a_group_keeps_one_colour_in_every_figure(tmp_path, saved_figures):
     """over_seeds lists a sweep's groups best first, the other figures in run order: a group's
     colour must be the same in all of them (msac was blue in over_seeds.png, orange elsewhere)."""
     import matplotlib.colors
-    import matplotlib.figure
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     entry = lambda reward: {"trajectories": {"ellipse": {"on_target_ratio": [reward, reward]}}, "trained_on": "ellipse",
                             "robustness": [{"magnitude": m, "target_reward_mean": reward, "target_reward_std": 0.1}
                                            for m in (0.0, 5.0)]}
@@ -554,13 +546,10 @@ def test_a_group_keeps_one_colour_in_every_figure(tmp_path, monkeypatch):
     assert "whiskers ±1 sample std" in bars.get_title() and "band ±1 sample std" in curves.get_title()
 
 
-def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, monkeypatch):
-    import matplotlib.figure
-
+def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, saved_figures):
     from cmsac_jax.runner import plot_learning_curves
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     rows = [{"env_steps": s, "eval/return_phase0": 0.1 * s, "eval/return_phase1": 0.2 * s,
              "eval/square/return_phase1": 0.05 * s} for s in (1, 2)]
     once = [dict(rows[0]), {"env_steps": 2, "eval/return_phase0": 0.3, "eval/return_phase1": 0.1,
@@ -636,15 +625,13 @@ def test_a_run_that_may_still_be_training_is_named(tmp_path, capsys):
     assert "note: done" not in err
 
 
-def test_legends_hide_no_curve_and_no_other_legend(tmp_path, monkeypatch):
+def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     """Panels with the same entries share one legend under the figure; panels with their own each
     get theirs under their x label, in one column where two would run into the next panel's."""
-    import matplotlib.figure
 
     from cmsac_jax.runner import plot_learning_curves
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     rows = lambda k: [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": k * s, "eval/return_phase1": k * s / 2,
                        "J/phase0": s, "J/phase1": s, "threshold/phase0": 1.0, "phase_fraction/phase0": 0.5,
                        "phase_fraction/phase1": 0.5} for s in (1, 2)]
@@ -660,3 +647,8 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, monkeypatch):
     assert len(legends) == 3 and not any(a.overlaps(b) for a, b in zip(legends, legends[1:]))
     for ax in own.axes:
         assert ax.get_legend().get_window_extent().y1 <= ax.xaxis.label.get_window_extent().y0
+    # two panels a row (three in one made a figure too wide for a paper's page), and a panel of the
+    # next row starts below the legend above it
+    assert len({round(ax.get_position().x0, 3) for ax in own.axes}) == 2
+    upper, _, lower = own.axes
+    assert upper.get_legend().get_window_extent().y0 >= lower.title.get_window_extent().y1

@@ -127,14 +127,11 @@ def test_cmsac_and_msac_in_one_sweep_run_as_one_program_each(tmp_path):
     assert {p: (p.read_bytes(), p.stat().st_mtime_ns) for p in files} == files, "a file was written again"
 
 
-def test_a_sweeps_figure_draws_each_group_over_seeds_as_one(tmp_path, monkeypatch):
-    import matplotlib.figure
-
+def test_a_sweeps_figure_draws_each_group_over_seeds_as_one(tmp_path, saved_figures):
     from cmsac_jax.runner import Run
     from cmsac_jax.sweep import plot_sweep
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     cfg = config_lib.load(None, TINY)
     rows = lambda k: [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": k * s} for s in (1, 2)]
     runs = [Run(str(tmp_path / f"run-00{i}"), cfg, rows(i + 1)) for i in range(4)]

@@ -70,13 +70,10 @@ def test_the_best_evaluation_keeps_its_actor(smoke_run):
         assert (a == b).all()
 
 
-def test_the_learning_curve_marks_the_best_evaluation(tmp_path, monkeypatch):
-    import matplotlib.figure
-
+def test_the_learning_curve_marks_the_best_evaluation(tmp_path, saved_figures):
     from cmsac_jax.runner import plot_learning_curves
 
-    figures = []
-    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", lambda fig, *a, **k: figures.append(fig))
+    figures = saved_figures
     rows = [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": 0.1 * s} for s in (0, 400, 800)]
     plot_learning_curves({"run": rows}, str(tmp_path / "a.png"), ("lift",), best={"run": 400})
     panel = figures[0].axes[0]
