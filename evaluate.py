@@ -476,7 +476,8 @@ def write_markdown(result: dict, path: str) -> None:
         step = r["step"] if "best" not in r else \
             f"{r['step']} (best {r['best']['metric']} in training: {r['best']['value']:.3f})"
         lines.append(f"| {name} | {step} | {r['trained_on']} | {r['algo']} |" + (f" {settings} |" if swept else ""))
-    lines += ["", "## Per trajectory (mean ± std over episodes; rewards are sum r / T)", "",
+    lines += ["", f"{result['episodes']} episodes per path and per disturbance magnitude, from the same starts in each; evaluation seed "
+              f"{result['seed']}.", "", "## Per trajectory (mean ± std over episodes; rewards are sum r / T)", "",
               "| trajectory | run | target reward | lift reward | on-target ratio | episode length | terminations |",
               "|---|---|---|---|---|---|---|"]
     trajs = list(next(iter(runs.values()))["trajectories"])

@@ -171,19 +171,25 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
     threshold, said = None, set()
-    for name, group in runs.items():
+    for i, (name, group) in enumerate(runs.items()):
+        color = f"C{i % 10}"  # one per group in every panel, whichever panels it is drawn in
         evals = [evaluations(rows) for rows in group]
         js = [[r for r in rows if r.get("J/phase0") is not None and r["env_steps"] > 0] for rows in group]
         panels = [(axes[0], evals, "eval/env_steps", "eval/lift_reward", "evaluation"),
                   (axes[1], evals, "eval/env_steps", "eval/target_reward", "evaluation"),
                   (axes[2], js, "env_steps", "J/phase0", "J_lift estimate")]
         label = name if len(group) == 1 else f"{name} ({len(group)} runs)"
+        constrained = all(any("threshold/phase0" in r for r in rows) for rows in group)
+        if not constrained:  # MSAC: its one critic set estimates no phase's return, so no J_lift (as train.py's figure)
+            panels = panels[:2]
+            axes[2].plot([], [], color=color, label=f"{label}: no J_lift (no constraint phases)")
         for ax, rows, xk, yk, what in panels:
             x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk], said, what)
-            line, = ax.plot(x, y.mean(axis=0), marker="o" if len(x) == 1 else None, label=label)
+            ax.plot(x, y.mean(axis=0), marker="o" if len(x) == 1 else None, color=color, label=label)
             if len(group) > 1:
-                ax.fill_between(x, y.min(axis=0), y.max(axis=0), color=line.get_color(), alpha=0.2, lw=0)
-        threshold = group[0][-1].get("threshold/phase0", threshold)
+                ax.fill_between(x, y.min(axis=0), y.max(axis=0), color=color, alpha=0.2, lw=0)
+        if constrained:
+            threshold = group[0][-1].get("threshold/phase0", threshold)
     if threshold is not None:
         axes[2].axhline(threshold, color="k", ls="--", lw=1, label="d (r0 threshold)")
     for ax, t in zip(axes, ["eval lift reward (normalized)", "eval target reward (normalized)", "J_lift estimate"]):

@@ -33,7 +33,8 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     under the whole figure. Otherwise each panel that has labelled artists gets its own, under its x
     label and tick labels, in two columns past two entries, or in one where two would be wider
     than the panel (and so run into its neighbour's). Matplotlib's constrained layout then makes
-    room for them, so a panel in a grid's next row starts below the legends above it."""
+    room for them, so a panel in a grid's next row starts below the legends above it, and the
+    figure grows by the legends' height, so that the panels keep theirs."""
     import matplotlib.pyplot as plt
     from matplotlib.transforms import ScaledTranslation
 
@@ -42,22 +43,31 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     labelled = [(ax, *ax.get_legend_handles_labels()) for ax in axes]
     labelled = [(ax, handles, labels) for ax, handles, labels in labelled if handles]
     style = dict(fontsize=LEGEND_FONTSIZE, loc="upper center", frameon=False)
+    below = {}  # each grid row's tallest legend, inches: the height the figure grows by for that row
     if len(labelled) > 1 and all(labels == labelled[0][2] for _, _, labels in labelled):
         for ncol in range(min(len(labelled[0][2]), 4), 0, -1):  # as many columns as the figure's width holds
             legend = fig.legend(labelled[0][1], labelled[0][2], ncol=ncol, **{**style, "loc": "outside lower center"})
             if ncol == 1 or legend.get_window_extent().width <= fig.bbox.width:
                 break
             legend.remove()
+        below[None] = legend.get_window_extent().height / fig.dpi
     else:
         for ax, handles, labels in labelled:
             # anchored a fixed distance (inches) under its tick and x labels, so it stays there
             # as the layout resizes the panel
-            below = (ax.get_window_extent().y0 - ax.get_tightbbox().y0) / fig.dpi + 0.03
-            anchor = ax.transAxes + ScaledTranslation(0, -below, fig.dpi_scale_trans)
+            gap = (ax.get_window_extent().y0 - ax.get_tightbbox().y0) / fig.dpi + 0.03
+            anchor = ax.transAxes + ScaledTranslation(0, -gap, fig.dpi_scale_trans)
             for ncol in ((2, 1) if len(handles) > 2 else (1,)):
                 legend = ax.legend(handles, labels, bbox_to_anchor=(0.5, 0), bbox_transform=anchor, ncol=ncol, **style)
                 if legend.get_window_extent().width <= ax.get_window_extent().width:
                     break
+            spec = ax.get_subplotspec()
+            row = spec.rowspan.start if spec is not None else 0
+            below[row] = max(below.get(row, 0.0), legend.get_window_extent().height / fig.dpi + 0.03)
+    # the layout takes the legends' room out of the panels; the figure grows by as much, so that
+    # the panels keep their size however many entries the legends have (many runs' curves)
+    width, height = fig.get_size_inches()
+    fig.set_size_inches(width, height + sum(below.values()))
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
     if vector:
         fig.canvas.print_figure(os.path.splitext(path)[0] + ".pdf", bbox_inches="tight")

@@ -666,7 +666,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     last = max((int(m.group(2)) for m in matches), default=None)
     if last is not None:
         named = f" ({phase_names[last]})" if last < len(phase_names) else ""
-        panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on the other eval envs"))
+        panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on each eval path"))
 
     def points(rows, k):
         return [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
@@ -713,4 +713,6 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         if not ax.get_legend_handles_labels()[0] and not prefix.startswith("eval/"):
             ax.text(0.5, 0.5, "no constraint phases (MSAC)", ha="center", va="center", transform=ax.transAxes,
                     fontsize=8, color="0.4")
+            ax.set_xticks([])  # no data: the default 0-1 axis read as env steps of "200m, 400m"
+            ax.set_yticks([])
     figures.save_with_legends_below(fig, axes, path, vector=True)

@@ -179,6 +179,14 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys, monk
     lines = saved[1].get_suptitle().split("\n")
     assert len(lines) == 2 and max(map(len, lines)) <= compare_runs.TITLE_WIDTH, "a long title wraps, not cut"
     assert " ".join(lines) == long + " (a group: mean of its runs, band: their min to max)"
+    # an MSAC group (no thresholds): no J_lift curve against C-MSAC's threshold, but its colour named
+    # in the legend, the same colour as its curves in the other panels
+    msac = [{k: v for k, v in r.items() if k != "threshold/phase0"} for r in runs["one"][0]]
+    compare_runs.plot({"msac": [msac], **runs}, str(tmp_path / "curves.png"), "t")
+    lift, _, j = saved[2].axes[:3]
+    assert [len(line.get_xdata()) for line in j.lines if line.get_label().startswith("msac")] == [0]
+    assert "msac: no J_lift (no constraint phases)" in [t.get_text() for t in j.get_legend().get_texts()]
+    assert j.lines[0].get_color() == lift.lines[0].get_color() and lift.lines[1].get_color() == j.lines[1].get_color()
 
 
 def test_every_benchmark_script_explains_itself_and_its_defaults():

@@ -78,6 +78,8 @@ def test_all_outputs_appear_with_their_keys(evaluated):
     assert result["runs"]["seeds/run-000"]["trajectories"] == first["trajectories"], "the same checkpoint"
     md = (out / "eval.md").read_text()
     assert "| square |" in md and "Robustness" in md
+    assert f"\n6 episodes per path and per disturbance magnitude, from the same starts in each; evaluation seed " \
+           f"{result['seed']}.\n" in md, "how many episodes each mean is over"
     for png in ("on_target_hist.png", "robustness.png", "learning_curves.png", "over_seeds.png"):
         assert (out / png).stat().st_size > 10_000, png
         assert (out / png).with_suffix(".pdf").read_bytes().startswith(b"%PDF"), png
@@ -469,6 +471,10 @@ def test_the_variants_panel_names_the_path_each_run_was_trained_on(tmp_path, sav
                          trained_on={"a": "ellipse", "b": "circle"})
     legend = [t.get_text() for t in figures[0].axes[-1].get_legend().get_texts()]
     assert legend == ["a: ellipse (trained on)", "a: square", "b: circle (trained on)", "b: square"]
+    # runs with no thresholds (MSAC): the constraint panels say so, with no axis of env steps they do not have
+    for panel in figures[0].axes[1:3]:
+        assert [t.get_text() for t in panel.texts] == ["no constraint phases (MSAC)"]
+        assert not len(panel.get_xticks()) and not len(panel.get_yticks())
 
 
 def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, saved_figures):
@@ -652,3 +658,7 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     assert len({round(ax.get_position().x0, 3) for ax in own.axes}) == 2
     upper, _, lower = own.axes
     assert upper.get_legend().get_window_extent().y0 >= lower.title.get_window_extent().y1
+    # the figure grew by its legends' height, and the panels kept theirs (they had shrunk, then collapsed,
+    # with legends of many runs)
+    for fig in (shared, own):
+        assert min(ax.get_window_extent().height for ax in fig.axes) / fig.dpi > 2.4
