@@ -581,7 +581,7 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
                 label=[label if len(names) == 1 else f"{label} ({len(names)} runs)" for label, names in members.items()])
         ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
         ax.set_xlabel("on-target ratio")
-        ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes per run (a group's pooled)")
+        ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes (a group's: per run)")
     files.append(os.path.join(out, "on_target_hist.png"))
     save_with_legends_below(fig, axes, files[-1], vector=True)
 
@@ -603,7 +603,7 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
         ax.set_ylabel("normalized target reward")
         alone = any(len(names) == 1 for names in members.values())
         ax.set_title("robustness: each run's mean over episodes" + (", band ±1 std" if alone else "")
-                     + ("\nthin lines: a group's runs (its mean: over_seeds.png)" if len(members) < len(runs) else ""),
+                     + ("\nthin lines: a group's runs (their mean and spread: the over-seeds figure)" if len(members) < len(runs) else ""),
                      fontsize=9)
         files.append(os.path.join(out, "robustness.png"))
         save_with_legends_below(fig, [ax], files[-1], vector=True)
@@ -650,6 +650,7 @@ def plot_over_seeds(groups: list[dict], trajectories: list[str], mags: list[floa
     bars.set_title("per path: mean over seeds, whiskers ±1 sample std", fontsize=9)
     if mags:
         curves.set_xlabel("disturbance magnitude (N, std of the anchor force)")
+        curves.set_ylabel("normalized target reward")
         curves.set_title("training path under disturbance:\nmean over seeds, band ±1 sample std", fontsize=9)
     save_with_legends_below(fig, axes[0], path, vector=True)
     return path

@@ -715,4 +715,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                     fontsize=8, color="0.4")
             ax.set_xticks([])  # no data: the default 0-1 axis read as env steps of "200m, 400m"
             ax.set_yticks([])
+    # one env-step axis for every panel: the estimates and fractions start at learning_starts, the
+    # evaluations at step 0, and each panel's own range had its own ticks
+    spans = [ax.get_xlim() for ax in axes if ax.has_data()]
+    for ax in axes:
+        if spans and ax.has_data():
+            ax.set_xlim(min(lo for lo, _ in spans), max(hi for _, hi in spans))
     figures.save_with_legends_below(fig, axes, path, vector=True)

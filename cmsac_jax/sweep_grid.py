@@ -58,7 +58,7 @@ def check_sweep(cfg: config_lib.Config) -> None:
                 + "; and " + ", ".join(STRUCTURAL) + ", with one program per value"
             )
         if len(values) == 0:  # a value that is not a list is refused when the config is built
-            raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
+            raise ConfigError(f"sweep.{key}: expected a non-empty list of values, got {list(values)!r}")
         typed = config_lib.typed_axis(key, values)  # names the first value of the wrong type
         twice = [v for i, v in enumerate(typed) if v in typed[:i]]
         if twice:  # two identical runs would pass for two samples (a std of 0 over "two seeds")

@@ -502,7 +502,7 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, sav
     assert len(robustness.lines) == 3 and robustness.lines[1].get_color() == robustness.lines[2].get_color()
     # what the band and the thin lines are (a run alone's band: its episodes' std)
     assert robustness.get_title() == ("robustness: each run's mean over episodes, band ±1 std\n"
-                                      "thin lines: a group's runs (its mean: over_seeds.png)")
+                                      "thin lines: a group's runs (their mean and spread: the over-seeds figure)")
 
     # the learning curves: one colour and one legend entry per group and phase, a line per run
     rows = lambda k: [{"env_steps": s, "eval/return_phase0": k * s, "eval/return_phase1": k * s / 2,
@@ -548,7 +548,7 @@ def test_a_group_keeps_one_colour_in_every_figure(tmp_path, saved_figures):
     }  # each: [cmsac's, msac's]
     assert len({tuple(v) for v in seen.values()}) == 1 and len(set(seen["hist"])) == 2, seen
     assert robustness.get_title() == ("robustness: each run's mean over episodes\n"
-                                      "thin lines: a group's runs (its mean: over_seeds.png)"), "no run alone: no band"
+                                      "thin lines: a group's runs (their mean and spread: the over-seeds figure)"), "no run alone: no band"
     assert "whiskers ±1 sample std" in bars.get_title() and "band ±1 sample std" in curves.get_title()
 
 
@@ -629,6 +629,19 @@ def test_a_run_that_may_still_be_training_is_named(tmp_path, capsys):
     assert ("note: resumed's summary.json is of env step 100,000, but it has trained on to a checkpoint of step "
             "106,800: a --resume may still be training it (to env step 2,000,000)") in err
     assert "note: done" not in err
+
+
+def test_the_learning_curves_share_one_env_step_axis(tmp_path, saved_figures):
+    """The estimates and fractions start at learning_starts, the evaluations at step 0: every panel
+    spans the same env steps, so their ticks line up."""
+    from cmsac_jax.runner import plot_learning_curves
+
+    rows = [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": s / 1e3}
+            | ({"J/phase0": s, "threshold/phase0": 1.0, "phase_fraction/phase0": 1.0} if s >= 400 else {})
+            for s in (0, 400, 800, 1200)]
+    plot_learning_curves({"run": rows}, str(tmp_path / "c.png"), ("lift",))
+    (fig,) = saved_figures
+    assert len({ax.get_xlim() for ax in fig.axes}) == 1 and fig.axes[1].get_xlim()[0] <= 0
 
 
 def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):

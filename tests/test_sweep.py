@@ -240,6 +240,7 @@ def test_sweep_over_a_shape_changing_key_is_refused(key):
     ("sweep.seed=[0,1,0]", "sweep.seed: 0 is listed twice; list each value once"),
     ("sweep.algo.actor_lr=[1e-3,0.001]", "sweep.algo.actor_lr: 0.001 is listed twice"),
     ("sweep.algo.msac_weights=[[0.5,0.5],[0.5,0.5]]", "sweep.algo.msac_weights: (0.5, 0.5) is listed twice"),
+    ("sweep.seed=[]", "sweep.seed: expected a non-empty list of values, got []"),  # as the user wrote it, not ()
 ])
 def test_sweep_value_of_the_wrong_type_or_listed_twice_is_named(override, message):
     cfg = config_lib.load(None, [override])
