@@ -614,10 +614,11 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     on each variant, against the env trained on (dashed; trained_on names each run's path).
 
     Several runs: each run gets one colour in every panel (in run order, as evaluate.py's other
-    figures), the phases (or paths) told apart by line style, the thresholds grey dots.
+    figures), the phases (or paths) told apart by line style, the thresholds grey dots. The phase
+    panels' legends name the colours (runs) and the line styles (phases or paths) apart, so that many
+    runs stay readable; the variants panel of runs trained on different paths names each run's.
     groups: {run: group}, e.g. a sweep's setting over its seeds. When some runs share a group,
-    each group gets one colour and its runs thin lines, with one legend entry per group and
-    phase: a sweep of many runs stays readable.
+    each group gets one colour and its runs thin lines, with one legend entry per group.
 
     best: {run: env step} of the evaluation whose actor the run keeps in best/, marked by a
     dotted vertical line on the eval returns."""
@@ -641,19 +642,32 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     several = len(runs) > 1  # each run (or group) one colour, the same in every panel
     colors = {g: f"C{i % 10}" for i, g in enumerate(dict.fromkeys(group_of.values()))}
     labelled = set()
+    keys = {}  # several runs, the phase panels: id(ax) -> ({run or group: colour}, {phase: line style})
 
-    def draw(ax, name: str, x, y, what: str, style: str):
-        """One run's line: its own colour and label, or (grouped) its group's colour, thin, and
-        the group's label on the first of its lines for `what` only. A line of one point (a
+    def draw(ax, name: str, x, y, what: str, style: str, factored: bool = True):
+        """One run's line. Several runs: in its own colour, or (grouped) its group's, thin. In the
+        phase panels (`factored`) the legend names the colours and the line styles apart (a run or
+        group each, then a phase each: 8 seeds of 2 phases make 10 entries, not 16); the line's gid
+        says which curve it is. In the variants panel of runs trained on different paths, each
+        run or group's first line for `what` names both. A line of one point (a
         single evaluation) gets a marker, without which it would not show."""
         marker = dict(marker="o", ms=4) if len(x) == 1 else {}
-        if not grouped:
-            color = dict(color=colors[name]) if several else {}
-            return ax.plot(x, y, ls=style, label=f"{name}: {what}" if several else what, **color, **marker)[0]
-        key = (id(ax), group_of[name], what)
-        label = "_nolegend_" if key in labelled else f"{group_of[name]}: {what}"
-        labelled.add(key)
-        return ax.plot(x, y, ls=style, color=colors[group_of[name]], lw=0.9, alpha=0.75, label=label, **marker)[0]
+        if not several:
+            return ax.plot(x, y, ls=style, label=what, **marker)[0]
+        who = group_of[name]
+        thin = dict(lw=0.9, alpha=0.75) if grouped else {}
+        if factored:
+            colours, line_styles = keys.setdefault(id(ax), ({}, {}))
+            colours.setdefault(who, colors[who])
+            line_styles.setdefault(what, style)
+            label = "_nolegend_"
+        else:
+            key = (id(ax), who, what)
+            label = "_nolegend_" if grouped and key in labelled else f"{who}: {what}"
+            labelled.add(key)
+        line = ax.plot(x, y, ls=style, color=colors[who], label=label, **thin, **marker)[0]
+        line.set_gid(f"{who}: {what}")
+        return line
 
     styles = ("-", "--", ":", "-.")  # several runs: a phase's line style
     variant_styles = ("-", ":", "-.")  # several runs: a variant's, beside the dashed path trained on
@@ -667,6 +681,8 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     if last is not None:
         named = f" ({phase_names[last]})" if last < len(phase_names) else ""
         panels.append(("eval/variants", f"normalized eval return of phase {last}{named} on each eval path"))
+
+    one_path = len({(trained_on or {}).get(name) for name in runs}) == 1  # every run trained on the same path
 
     def points(rows, k):
         return [(r["env_steps"], r[k]) for r in rows if r.get(k) is not None
@@ -686,7 +702,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 for what, k, ls in lines + others:
                     pts = points(rows, k)
                     if pts:
-                        draw(ax, name, *zip(*pts), what, ls)
+                        draw(ax, name, *zip(*pts), what, ls, factored=one_path)
                 continue
             if not prefix.startswith("eval/") and not any(k.startswith("threshold/") for r in rows for k in r):
                 continue  # MSAC: no constraint phases to estimate or select
@@ -702,6 +718,11 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                     thr = [r.get(f"threshold/{phase}") for r in rows if r.get(f"threshold/{phase}") is not None]
                     if thr:
                         ax.axhline(thr[-1], **{"color": line.get_color(), **threshold_style})
+        colours, line_styles = keys.get(id(ax), ({}, {}))
+        for who, color in colours.items():  # the factored legend: colours, then line styles in grey
+            ax.plot([], [], color=color, label=who)
+        for what, style in line_styles.items():
+            ax.plot([], [], color="0.35", ls=style, label=what)
         if prefix == "eval/return_phase":
             for name, step in (best or {}).items():
                 what = "best/" if len(runs) == 1 else f"{name}: best/"

@@ -504,15 +504,18 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, sav
     assert robustness.get_title() == ("robustness: each run's mean over episodes, band ±1 std\n"
                                       "thin lines: a group's runs (their mean and spread: the over-seeds figure)")
 
-    # the learning curves: one colour and one legend entry per group and phase, a line per run
+    # the learning curves: one colour per group, a line per run; the legend names the groups' colours,
+    # then the phases' line styles
     rows = lambda k: [{"env_steps": s, "eval/return_phase0": k * s, "eval/return_phase1": k * s / 2,
                        "eval/env_steps": s} for s in (1, 2)]
     plot_learning_curves({n: rows(i + 1) for i, n in enumerate(runs)}, str(tmp_path / "c.png"), ("lift", "target"),
                          groups=evaluate.run_groups(result))
     panel = figures[-1].axes[0]
-    assert [t.get_text() for t in panel.get_legend().get_texts()] == [
-        "alone: phase 0 (lift)", "alone: phase 1 (target)", "seeds: phase 0 (lift)", "seeds: phase 1 (target)"]
-    assert len(panel.lines) == 6 and len({line.get_color() for line in panel.lines}) == 2
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == ["alone", "seeds", "phase 0 (lift)", "phase 1 (target)"]
+    curves = [line for line in panel.lines if len(line.get_xdata())]
+    assert len(curves) == 6 and len({line.get_color() for line in curves}) == 2
+    assert sorted(line.get_gid() for line in curves) == sorted(["alone: phase 0 (lift)", "alone: phase 1 (target)"]
+                                                               + ["seeds: phase 0 (lift)", "seeds: phase 1 (target)"] * 2)
     for ax in (hist, robustness, panel):  # each legend under its panel's x label, where it hides no curve or bar
         assert ax.get_legend().get_window_extent().y1 <= ax.xaxis.label.get_window_extent().y0
 
@@ -562,12 +565,12 @@ def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, s
                             "eval/square/return_phase1": 0.2, "eval/triangle/return_phase1": 0.4}]
     plot_learning_curves({"a": rows, "b": once}, str(tmp_path / "c.png"), ("lift", "target"))
     returns, variants = figures[0].axes[0], figures[0].axes[-1]
-    color = lambda ax, label: {line.get_label(): line.get_color() for line in ax.lines}[label]
+    color = lambda ax, curve: {line.get_gid(): line.get_color() for line in ax.lines}[curve]  # gid: which curve
     for run in ("a", "b"):  # a run's colour is the same for both phases and in both panels
         assert color(returns, f"{run}: phase 0 (lift)") == color(returns, f"{run}: phase 1 (target)") \
                == color(variants, f"{run}: square")
     assert color(returns, "a: phase 0 (lift)") != color(returns, "b: phase 0 (lift)")
-    triangle = next(line for line in variants.lines if line.get_label() == "b: triangle")
+    triangle = next(line for line in variants.lines if line.get_gid() == "b: triangle")
     assert len(triangle.get_xdata()) == 1 and triangle.get_marker() == "o", "one point: drawn as a marker"
 
 
@@ -659,7 +662,7 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     plot_learning_curves(runs, str(tmp_path / "own.png"), ("lift", "target"), best={"cmsac-long-sweep-name-0/run-000": 2})
     shared, own = figures
     assert len(shared.legends) == 1 and not any(ax.get_legend() for ax in shared.axes)
-    assert len(shared.legends[0].get_texts()) == 12
+    assert len(shared.legends[0].get_texts()) == 8, "a colour per run, then a line style per phase: 6 + 2, not 6 x 2"
     lowest = min(ax.xaxis.label.get_window_extent().y0 for ax in shared.axes)
     assert shared.legends[0].get_window_extent().y1 <= lowest
     legends = [ax.get_legend().get_window_extent() for ax in own.axes]

@@ -140,10 +140,10 @@ def test_a_sweeps_figure_draws_each_group_over_seeds_as_one(tmp_path, saved_figu
     plot_sweep(summary, runs, str(tmp_path / "c.png"), ("lift",))
     panel = figures[0].axes[0]
     assert [t.get_text() for t in panel.get_legend().get_texts()] == [
-        "algo.tau=0.01 (2 seeds): phase 0 (lift)", "algo.tau=0.02 (2 seeds): phase 0 (lift)"]
-    assert len(panel.lines) == 4
+        "algo.tau=0.01 (2 seeds)", "algo.tau=0.02 (2 seeds)", "phase 0 (lift)"]
+    assert len([line for line in panel.lines if len(line.get_xdata())]) == 4
     plot_sweep({}, runs[:2], str(tmp_path / "d.png"))  # no seed axis: each run as itself
-    assert [t.get_text() for t in figures[1].axes[0].get_legend().get_texts()] == ["run-000: phase 0", "run-001: phase 0"]
+    assert [t.get_text() for t in figures[1].axes[0].get_legend().get_texts()] == ["run-000", "run-001", "phase 0"]
 
 
 def test_every_program_of_a_sweep_is_weighed_before_any_trains_or_is_written(tmp_path, monkeypatch):
