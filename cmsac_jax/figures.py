@@ -39,7 +39,7 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     from matplotlib.transforms import ScaledTranslation
 
     fig.set_layout_engine("constrained")
-    fig.canvas.draw()  # lays the panels out: where their x labels end
+    fig.draw_without_rendering()  # lays the panels out (where their x labels end), drawing no pixels
     labelled = [(ax, *ax.get_legend_handles_labels()) for ax in axes]
     labelled = [(ax, handles, labels) for ax, handles, labels in labelled if handles]
     style = dict(fontsize=LEGEND_FONTSIZE, loc="upper center", frameon=False)
@@ -70,5 +70,6 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     fig.set_size_inches(width, height + sum(below.values()))
     fig.savefig(path, dpi=dpi, bbox_inches="tight")
     if vector:
+        fig.set_layout_engine("none")  # the PNG's layout as it stands: laying it out again costs as much as drawing
         fig.canvas.print_figure(os.path.splitext(path)[0] + ".pdf", bbox_inches="tight")
     plt.close(fig)
