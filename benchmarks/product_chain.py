@@ -89,14 +89,15 @@ def main():
             rows.append({**row, "error": f"{type(e).__name__}: {str(e).splitlines()[0][:80]}"})
             print(rows[-1], flush=True)
             continue
+        hlo = program.as_text()
         if args.hlo_dir:
             os.makedirs(args.hlo_dir, exist_ok=True)
             with open(os.path.join(args.hlo_dir, f"chain_{layout}_{n}_{name}_{tiling.replace('/', '-')}.txt"), "w") as f:
-                f.write(program.as_text())
+                f.write(hlo)
         first, best, _ = timed(program, *fn_args)
         us = 1e6 * best / (args.repeats * args.length)
         ref = base.setdefault((n, layout), us)
-        rows.append({**row, "tiles": gemm_tiles(program.as_text()), "us_per_product": us,
+        rows.append({**row, "tiles": gemm_tiles(hlo), "us_per_product": us,
                      "tflop_per_s": 2 * args.stacks * n * args.width ** 2 / us / 1e6, "vs_base": us / ref})
         print(rows[-1], flush=True)
     report(f"Chains of dependent products, {args.stacks} stacks x rows x {args.width} through {args.width} x "

@@ -663,7 +663,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
             label = "_nolegend_"
         else:
             key = (id(ax), who, what)
-            label = "_nolegend_" if grouped and key in labelled else f"{who}: {what}"
+            label = "_nolegend_" if key in labelled else f"{who}: {what}"  # a group's first line only"
             labelled.add(key)
         line = ax.plot(x, y, ls=style, color=colors[who], label=label, **thin, **marker)[0]
         line.set_gid(f"{who}: {what}")
@@ -738,8 +738,9 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
             ax.set_yticks([])
     # one env-step axis for every panel: the estimates and fractions start at learning_starts, the
     # evaluations at step 0, and each panel's own range had its own ticks
-    spans = [ax.get_xlim() for ax in axes if ax.has_data()]
-    for ax in axes:
-        if spans and ax.has_data():
-            ax.set_xlim(min(lo for lo, _ in spans), max(hi for _, hi in spans))
+    drawn = [ax for ax in axes if ax.has_data()]
+    if drawn:
+        span = (min(ax.get_xlim()[0] for ax in drawn), max(ax.get_xlim()[1] for ax in drawn))
+        for ax in drawn:
+            ax.set_xlim(span)
     figures.save_with_legends_below(fig, axes, path, vector=True)
