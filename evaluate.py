@@ -367,6 +367,33 @@ def _saved_steps(path: str, best: bool = False) -> list[int]:
     return sorted(int(n) for n in os.listdir(directory) if n.isdigit()) if os.path.isdir(directory) else []
 
 
+def existing_output(out: str, folders: list[tuple[str, str]], step, default_out: bool) -> str:
+    """Why an existing `out` is refused, and the way on. Where it holds the evaluation of a run at
+    another step than the run's latest checkpoint (as `<run>/eval` does once a --resume trained on),
+    it names both steps: the folder's name alone would not tell that it is out of date."""
+    refused = f"{out} already exists and is never overwritten"
+    try:
+        with open(os.path.join(out, "eval.json")) as f:
+            held = {os.path.realpath(e["path"]): int(e["step"]) for e in json.load(f)["runs"].values()}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        held = {}
+    moved = []
+    for _, path in folders if step is None else ():
+        steps = _saved_steps(path)
+        old = held.get(os.path.realpath(path))
+        if steps and old is not None and old != steps[-1]:
+            moved.append((path, old, steps[-1]))
+    if not moved:
+        return f"{refused}; choose another folder with --out"
+    said = "; ".join(f"{path} at env step {old:,} (its latest checkpoint is now env step {new:,})"
+                     for path, old, new in moved)
+    way = "choose another folder with --out"
+    if default_out and len(folders) == 1:
+        path, _, new = moved[0]
+        way = f"evaluate the latest with --step {new} (it writes {os.path.join(path, f'eval-{new}')}), or {way}"
+    return f"{refused}: it holds the evaluation of {said}; {way}"
+
+
 def _check_shapes(actor, abstract, path, step) -> None:
     import jax
 
@@ -755,14 +782,14 @@ def main(argv=None) -> int:
             else:
                 out = os.path.join("evals", "-vs-".join(default_names(args.run))
                                    + ("" if args.step is None else f"-{args.step}"))
+        folders, sweeps = expand_runs(args.run)
         if os.path.exists(out):
-            raise EvalError(f"{out} already exists and is never overwritten; choose another folder with --out")
+            raise EvalError(existing_output(out, folders, args.step, default_out=args.out is None))
         from cmsac_jax.run_dir import uncreatable
 
         problem = uncreatable(out)
         if problem:
             raise EvalError(f"--out {out}: {problem}; choose another folder with --out")
-        folders, sweeps = expand_runs(args.run)
         if args.step == "best":  # every run named at once, before any is loaded
             missing = [path for _, path in folders if not _saved_steps(path, best=True)]
             if missing:

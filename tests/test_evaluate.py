@@ -2,6 +2,7 @@
 
 import json
 import os
+import pathlib
 import re
 import shutil
 
@@ -446,6 +447,28 @@ def test_existing_output_folder_is_never_overwritten(evaluated, capsys):
     assert evaluate.main(["--run", str(run), "--out", str(out), "--no-progress"]) == 2
     assert "never overwritten" in capsys.readouterr().err
     assert (out / "eval.json").read_text() == before
+
+
+def test_an_evaluation_left_behind_by_a_resume_is_named_with_the_step_to_evaluate(evaluated, tmp_path, capsys):
+    run, out, _ = evaluated
+    earlier = pathlib.Path(evaluated_args(out)[3])  # the smoke run less its last checkpoint, evaluated in `out`
+    grown = tmp_path / "grown"
+    shutil.copytree(earlier, grown)
+    result = json.loads((out / "eval.json").read_text())
+    entry = next(e for e in result["runs"].values() if e["path"] == str(earlier))
+    result["runs"] = {"grown": {**entry, "path": str(grown)}}  # its own evaluation, as evaluate.py wrote it
+    (grown / "eval").mkdir()
+    (grown / "eval" / "eval.json").write_text(json.dumps(result))
+    last = max(int(p) for p in os.listdir(run / "checkpoints"))
+    shutil.copytree(run / "checkpoints" / str(last), grown / "checkpoints" / str(last))  # then it trained on
+    assert entry["step"] < last
+    assert evaluate.main(["--run", str(grown), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert (f"{grown / 'eval'} already exists and is never overwritten: it holds the evaluation of {grown} at env "
+            f"step {entry['step']:,} (its latest checkpoint is now env step {last:,})") in err, err
+    assert f"evaluate the latest with --step {last} (it writes {grown / f'eval-{last}'})" in err, err
+    assert json.loads((grown / "eval" / "eval.json").read_text()) == result
+    assert not (grown / f"eval-{last}").exists()
 
 
 def test_a_checkpoint_that_does_not_match_its_config_is_refused(smoke_run, tmp_path, capsys):
