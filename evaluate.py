@@ -644,7 +644,8 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
         files.append(os.path.join(out, "learning_curves.png"))
         plot_learning_curves(metrics, files[-1], phase_names,
                              trained_on={name: r["trained_on"] for name, r in result["runs"].items()},
-                             groups=group_of or None)
+                             groups=group_of or None,
+                             evaluated={name: r["step"] for name, r in result["runs"].items() if "step" in r})
     return files
 
 

@@ -604,7 +604,7 @@ def run_summary(cfg: config_lib.Config, rows: list[dict]) -> dict:
 
 def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names: Sequence[str] = (),
                          trained_on: Mapping[str, str] | None = None, groups: Mapping[str, str] | None = None,
-                         best: Mapping[str, int] | None = None) -> None:
+                         best: Mapping[str, int] | None = None, evaluated: Mapping[str, int] | None = None) -> None:
     """Eval returns per phase, constraint estimates against thresholds, and phase fractions.
 
     The last two panels show only runs with constraint phases (C-MSAC: a run whose metrics have
@@ -621,7 +621,10 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
     each group gets one colour and its runs thin lines, with one legend entry per group.
 
     best: {run: env step} of the evaluation whose actor the run keeps in best/, marked by a
-    dotted vertical line on the eval returns."""
+    dotted vertical line on the eval returns.
+    evaluated: {run: env step} of the checkpoint that evaluate.py evaluated, marked on the eval
+    returns by a dash-dot line: one grey line where every run is at the same step, else one in each
+    run's (or group's) colour."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -727,6 +730,14 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
             for name, step in (best or {}).items():
                 what = "best/" if len(runs) == 1 else f"{name}: best/"
                 ax.axvline(step, ls=":", lw=1, color="0.45", label=f"{what} (env step {step:,})")
+            at = set((evaluated or {}).values())
+            for name, step in (evaluated or {}).items() if len(at) > 1 else ():
+                ax.axvline(step, ls="-.", lw=1, color=colors[group_of[name]], label="_nolegend_",
+                           gid=f"{name}: evaluated")
+            if len(at) > 1:
+                ax.plot([], [], ls="-.", lw=1, color="0.35", label="evaluated (each run's step, in its colour)")
+            elif at:
+                ax.axvline(*at, ls="-.", lw=1, color="0.3", label=f"evaluated (env step {min(at):,})", gid="evaluated")
         ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if several else title, fontsize=9)
         ax.set_xlabel("env steps")
         ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 120k, 1.5M: whole counts ran into each other

@@ -597,6 +597,27 @@ def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, s
     assert len(triangle.get_xdata()) == 1 and triangle.get_marker() == "o", "one point: drawn as a marker"
 
 
+def test_the_learning_curves_mark_the_evaluated_checkpoint(tmp_path, saved_figures):
+    from cmsac_jax.runner import plot_learning_curves
+
+    figures = saved_figures
+    entry = lambda step: {"trajectories": {"ellipse": {"on_target_ratio": [0.5, 0.6]}}, "trained_on": "ellipse",
+                          "robustness": [{"magnitude": 0.0, "target_reward_mean": 0.5, "target_reward_std": 0.1}],
+                          "step": step}
+    rows = [{"env_steps": s, "eval/return_phase0": 0.1 * s, "eval/env_steps": s} for s in (1000, 2000, 3000)]
+    evaluate.plot_results({"runs": {"a": entry(2000), "b": entry(2000)}}, {"a": rows, "b": rows}, str(tmp_path))
+    returns = figures[-1].axes[0]
+    mark = [line for line in returns.lines if line.get_gid() == "evaluated"]
+    assert len(mark) == 1 and list(mark[0].get_xdata()) == [2000, 2000], "both runs at one step: one line"
+    assert "evaluated (env step 2,000)" in [t.get_text() for t in returns.get_legend().get_texts()]
+
+    plot_learning_curves({"a": rows, "b": rows}, str(tmp_path / "c.png"), evaluated={"a": 1000, "b": 3000})
+    returns = figures[-1].axes[0]
+    color = {line.get_gid(): (line.get_color(), line.get_xdata()[0]) for line in returns.lines if len(line.get_xdata())}
+    assert color["a: evaluated"] == (color["a: phase 0"][0], 1000) and color["b: evaluated"] == (color["b: phase 0"][0], 3000)
+    assert "evaluated (each run's step, in its colour)" in [t.get_text() for t in returns.get_legend().get_texts()]
+
+
 def test_sigterm_stops_an_evaluation_as_ctrl_c_does(tmp_path, monkeypatch):
     """`timeout`, `kill` and schedulers send SIGTERM: the evaluation stops at its next check (here
     the one after its runs), on Ctrl-C's path, which removes the incomplete folder (Python's
