@@ -565,10 +565,12 @@ def over_seeds_markdown(groups: list[dict], trajectories: list[str], mags: list[
 
 
 def run_groups(result: dict) -> dict[str, str]:
-    """{run: its over-seeds group's label} (a run of no group stands for itself); empty when no
-    two runs share a group, i.e. when there is nothing to pool."""
+    """{run: its over-seeds group's label, with its count of seeds as over_seeds.png gives it} (a run
+    of no group stands for itself); empty when no two runs share a group, i.e. when there is nothing
+    to pool."""
     group_of = {name: name for name in result["runs"]}
-    grouped = {run: _group_label(g) for g in result.get("over_seeds", []) for run in g["runs"]}
+    grouped = {run: f"{_group_label(g)} ({len(g['seeds'])} seeds)" for g in result.get("over_seeds", [])
+               for run in g["runs"]}
     alone = set(group_of) - set(grouped)
     group_of |= {run: f"{label} (over seeds)" if label in alone else label for run, label in grouped.items()}
     return group_of if len(set(group_of.values())) < len(group_of) else {}
@@ -583,6 +585,8 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from matplotlib.ticker import MaxNLocator
 
     from cmsac_jax.figures import panel_grid, save_with_legends_below
     from cmsac_jax.runner import plot_learning_curves
@@ -605,10 +609,12 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
                   for names in members.values()]
         ax.hist(ratios, bins=bins, weights=[np.full(len(r), 1 / len(names)) for r, names in zip(ratios, members.values())],
                 color=[colors[label] for label in members], alpha=0.9,
-                label=[label if len(names) == 1 else f"{label} ({len(names)} runs)" for label, names in members.items()])
+                label=list(members))
         ax.set_title(f"{t}: on-target steps ratio", fontsize=9)
         ax.set_xlabel("on-target ratio")
         ax.set_ylabel("episodes" if len(members) == len(runs) else "episodes (a group's: per run)")
+        if len(members) == len(runs):  # whole counts (a group's per-run counts may be fractions)
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
     files.append(os.path.join(out, "on_target_hist.png"))
     save_with_legends_below(fig, axes, files[-1], vector=True)
 
@@ -625,7 +631,7 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
                     ax.fill_between(m, mu - sd, mu + sd, color=colors[label], alpha=0.2)
                 else:  # a group's runs: one thin line each, in the group's colour (over_seeds.png has its mean)
                     ax.plot(m, mu, marker="o", ms=3, lw=0.9, alpha=0.75, color=colors[label],
-                            label=f"{label} ({len(names)} runs, {r['trained_on']})" if j == 0 else "_nolegend_")
+                            label=f"{label} ({r['trained_on']})" if j == 0 else "_nolegend_")
         ax.set_xlabel("disturbance magnitude (N, std of the anchor force)")
         ax.set_ylabel("normalized target reward")
         alone = any(len(names) == 1 for names in members.values())

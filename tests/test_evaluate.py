@@ -511,17 +511,19 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, sav
              "mean": {"ellipse/target_reward": 0.6, "disturbance 0.0/target_reward": 0.6},
              "std": {"ellipse/target_reward": 0.14, "disturbance 0.0/target_reward": 0.14}}
     result = {"runs": runs, "over_seeds": [group]}
-    assert evaluate.run_groups(result) == {"alone": "alone", "seeds/run-000": "seeds", "seeds/run-001": "seeds"}
+    assert evaluate.run_groups(result) == {"alone": "alone", "seeds/run-000": "seeds (2 seeds)",
+                                           "seeds/run-001": "seeds (2 seeds)"}
     assert evaluate.run_groups({"runs": runs}) == {}, "no two runs share a group: each is drawn as itself"
-    named_alike = {"runs": {"seeds": runs["alone"], **{k: v for k, v in runs.items() if k != "alone"}}, "over_seeds": [group]}
-    assert evaluate.run_groups(named_alike)["seeds/run-000"] == "seeds (over seeds)", "a run alone keeps its own colour"
+    named_alike = {"runs": {"seeds (2 seeds)": runs["alone"], **{k: v for k, v in runs.items() if k != "alone"}},
+                   "over_seeds": [group]}
+    assert evaluate.run_groups(named_alike)["seeds/run-000"] == "seeds (2 seeds) (over seeds)", "a run alone keeps its own colour"
     evaluate.plot_results(result, {}, str(tmp_path))
     hist, robustness = figures[0].axes[0], figures[1].axes[0]
-    assert [t.get_text() for t in hist.get_legend().get_texts()] == ["alone", "seeds (2 runs)"]
+    assert [t.get_text() for t in hist.get_legend().get_texts()] == ["alone", "seeds (2 seeds)"]
     assert len(hist.patches) == 2 * 20, "two histograms of 20 bins: the run alone's and the group's"
     pooled = [p.get_height() for p in hist.patches[20:] if p.get_height()]
     assert pooled == [2.0], "both runs' four episodes in one bar, counted per run"
-    assert [t.get_text() for t in robustness.get_legend().get_texts()] == ["alone (ellipse)", "seeds (2 runs, ellipse)"]
+    assert [t.get_text() for t in robustness.get_legend().get_texts()] == ["alone (ellipse)", "seeds (2 seeds) (ellipse)"]
     assert len(robustness.lines) == 3 and robustness.lines[1].get_color() == robustness.lines[2].get_color()
     # what the band and the thin lines are (a run alone's band: its episodes' std)
     assert robustness.get_title() == ("robustness: each run's mean over episodes, band ±1 std\n"
@@ -534,11 +536,12 @@ def test_a_sweeps_runs_are_drawn_as_their_group_beside_a_run_alone(tmp_path, sav
     plot_learning_curves({n: rows(i + 1) for i, n in enumerate(runs)}, str(tmp_path / "c.png"), ("lift", "target"),
                          groups=evaluate.run_groups(result))
     panel = figures[-1].axes[0]
-    assert [t.get_text() for t in panel.get_legend().get_texts()] == ["alone", "seeds", "phase 0 (lift)", "phase 1 (target)"]
+    assert [t.get_text() for t in panel.get_legend().get_texts()] == ["alone", "seeds (2 seeds)", "phase 0 (lift)",
+                                                                                 "phase 1 (target)"]
     curves = [line for line in panel.lines if len(line.get_xdata())]
     assert len(curves) == 6 and len({line.get_color() for line in curves}) == 2
     assert sorted(line.get_gid() for line in curves) == sorted(["alone: phase 0 (lift)", "alone: phase 1 (target)"]
-                                                               + ["seeds: phase 0 (lift)", "seeds: phase 1 (target)"] * 2)
+                                                               + ["seeds (2 seeds): phase 0 (lift)", "seeds (2 seeds): phase 1 (target)"] * 2)
     for ax in (hist, robustness, panel):  # each legend under its panel's x label, where it hides no curve or bar
         assert ax.get_legend().get_window_extent().y1 <= ax.xaxis.label.get_window_extent().y0
 
@@ -606,7 +609,8 @@ def test_the_learning_curves_mark_the_evaluated_checkpoint(tmp_path, saved_figur
                           "step": step}
     rows = [{"env_steps": s, "eval/return_phase0": 0.1 * s, "eval/env_steps": s} for s in (1000, 2000, 3000)]
     evaluate.plot_results({"runs": {"a": entry(2000), "b": entry(2000)}}, {"a": rows, "b": rows}, str(tmp_path))
-    returns = figures[-1].axes[0]
+    hist, returns = figures[0].axes[0], figures[-1].axes[0]
+    assert all(float(t).is_integer() for t in hist.get_yticks()), "a run's episodes: whole counts"
     mark = [line for line in returns.lines if line.get_gid() == "evaluated"]
     assert len(mark) == 1 and list(mark[0].get_xdata()) == [2000, 2000], "both runs at one step: one line"
     assert "evaluated (env step 2,000)" in [t.get_text() for t in returns.get_legend().get_texts()]
