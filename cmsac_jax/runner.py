@@ -632,7 +632,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
 
     panels = [
         ("eval/return_phase", "normalized eval return per phase (sum r / T)"),
-        ("J/phase", "constraint estimate J_k (dashed: threshold d_k)"),
+        ("J/phase", r"constraint estimate $J_k$ (dashed: threshold $d_k$)"),
         ("phase_fraction/phase", "fraction of updates per phase"),
     ]
 
