@@ -23,18 +23,21 @@ def panel_grid(count: int, width: float, height: float) -> tuple[Any, list[Any]]
     return fig, list(grid.ravel()[:count])
 
 
-def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int = 110, vector: bool = False) -> None:
+def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int = 110, vector: bool = False,
+                            shared: Sequence[str] = ()) -> None:
     """Lays the figure out and puts its legends below the panels, where they hide no curve, bar or
     label, then saves it with the legends inside the image and closes it. `vector`: also as a PDF
     beside it (path's name with .pdf), the copy a paper takes; for the figures of the folders that
     train.py and evaluate.py write, not for a file the user named.
 
     Panels whose labelled artists are the same (the histograms of every path) share one legend
-    under the whole figure. Otherwise each panel that has labelled artists gets its own, under its x
-    label and tick labels, in two columns past two entries, or in one where two would be wider
-    than the panel (and so run into its neighbour's). Matplotlib's constrained layout then makes
-    room for them, so a panel in a grid's next row starts below the legends above it, and the
-    figure grows by the legends' height, so that the panels keep theirs."""
+    under the whole figure. Otherwise the entries named in `shared` that two or more panels have
+    (the runs' colours, say) go into one legend under the figure, named once, and each panel that
+    has other labelled artists gets its own for them, under its x label and tick labels, in two
+    columns past two entries, or in one where two would be wider than the panel (and so run into
+    its neighbour's). Matplotlib's constrained layout then makes room for them, so a panel in a
+    grid's next row starts below the legends above it, and the figure grows by the legends'
+    height, so that the panels keep theirs."""
     import matplotlib.pyplot as plt
     from matplotlib.transforms import ScaledTranslation
 
@@ -44,26 +47,38 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     labelled = [(ax, handles, labels) for ax, handles, labels in labelled if handles]
     style = dict(fontsize=LEGEND_FONTSIZE, loc="upper center", frameon=False)
     below = {}  # each grid row's tallest legend, inches: the height the figure grows by for that row
-    if len(labelled) > 1 and all(labels == labelled[0][2] for _, _, labels in labelled):
-        for ncol in range(min(len(labelled[0][2]), 4), 0, -1):  # as many columns as the figure's width holds
-            legend = fig.legend(labelled[0][1], labelled[0][2], ncol=ncol, **{**style, "loc": "outside lower center"})
+
+    def under_figure(handles, labels) -> None:
+        for ncol in range(min(len(labels), 4), 0, -1):  # as many columns as the figure's width holds
+            legend = fig.legend(handles, labels, ncol=ncol, **{**style, "loc": "outside lower center"})
             if ncol == 1 or legend.get_window_extent().width <= fig.bbox.width:
                 break
             legend.remove()
         below[None] = legend.get_window_extent().height / fig.dpi
-    else:
-        for ax, handles, labels in labelled:
-            # anchored a fixed distance (inches) under its tick and x labels, so it stays there
-            # as the layout resizes the panel
-            gap = (ax.get_window_extent().y0 - ax.get_tightbbox().y0) / fig.dpi + 0.03
-            anchor = ax.transAxes + ScaledTranslation(0, -gap, fig.dpi_scale_trans)
-            for ncol in ((2, 1) if len(handles) > 2 else (1,)):
-                legend = ax.legend(handles, labels, bbox_to_anchor=(0.5, 0), bbox_transform=anchor, ncol=ncol, **style)
-                if legend.get_window_extent().width <= ax.get_window_extent().width:
-                    break
-            spec = ax.get_subplotspec()
-            row = spec.rowspan.start if spec is not None else 0
-            below[row] = max(below.get(row, 0.0), legend.get_window_extent().height / fig.dpi + 0.03)
+
+    if len(labelled) > 1 and all(labels == labelled[0][2] for _, _, labels in labelled):
+        under_figure(labelled[0][1], labelled[0][2])
+        labelled = []
+    common = [label for label in dict.fromkeys(shared) if sum(label in labels for _, _, labels in labelled) > 1]
+    if common:
+        handle = {label: h for _, handles, labels in reversed(labelled) for h, label in zip(handles, labels)}
+        under_figure([handle[label] for label in common], common)
+        labelled = [(ax, [h for h, l in zip(handles, labels) if l not in common],
+                     [l for l in labels if l not in common]) for ax, handles, labels in labelled]
+    for ax, handles, labels in labelled:
+        if not handles:
+            continue
+        # anchored a fixed distance (inches) under its tick and x labels, so it stays there
+        # as the layout resizes the panel
+        gap = (ax.get_window_extent().y0 - ax.get_tightbbox().y0) / fig.dpi + 0.03
+        anchor = ax.transAxes + ScaledTranslation(0, -gap, fig.dpi_scale_trans)
+        for ncol in ((2, 1) if len(handles) > 2 else (1,)):
+            legend = ax.legend(handles, labels, bbox_to_anchor=(0.5, 0), bbox_transform=anchor, ncol=ncol, **style)
+            if legend.get_window_extent().width <= ax.get_window_extent().width:
+                break
+        spec = ax.get_subplotspec()
+        row = spec.rowspan.start if spec is not None else 0
+        below[row] = max(below.get(row, 0.0), legend.get_window_extent().height / fig.dpi + 0.03)
     # the layout takes the legends' room out of the panels; the figure grows by as much, so that
     # the panels keep their size however many entries the legends have (many runs' curves)
     width, height = fig.get_size_inches()

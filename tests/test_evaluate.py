@@ -697,7 +697,8 @@ def test_the_learning_curves_share_one_env_step_axis(tmp_path, saved_figures):
 
 def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     """Panels with the same entries share one legend under the figure; panels with their own each
-    get theirs under their x label, in one column where two would run into the next panel's."""
+    get theirs under their x label, in one column where two would run into the next panel's, and
+    the runs' colours, which every panel names, are named once under the figure."""
 
     from cmsac_jax.runner import plot_learning_curves
 
@@ -715,6 +716,10 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     assert shared.legends[0].get_window_extent().y1 <= lowest
     legends = [ax.get_legend().get_window_extent() for ax in own.axes]
     assert len(legends) == 3 and not any(a.overlaps(b) for a, b in zip(legends, legends[1:]))
+    # the panels' entries differ (the best/ mark): the runs' colours are still named once, under the figure
+    assert [t.get_text() for t in own.legends[0].get_texts()] == list(runs)
+    assert not any(t.get_text() in runs for ax in own.axes for t in ax.get_legend().get_texts())
+    assert own.legends[0].get_window_extent().y1 <= min(ax.get_legend().get_window_extent().y0 for ax in own.axes)
     for ax in own.axes:
         assert ax.get_legend().get_window_extent().y1 <= ax.xaxis.label.get_window_extent().y0
     # two panels a row (three in one made a figure too wide for a paper's page), and a panel of the
