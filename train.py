@@ -199,4 +199,7 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    status = main()
+    from cmsac_jax import interrupts
+
+    interrupts.exit(status)  # at once after a stop during the compile, whose threads Python would wait for

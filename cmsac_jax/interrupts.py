@@ -13,10 +13,13 @@ prints it and goes on) or can crash the process (inside a C extension's import).
 from __future__ import annotations
 
 import contextlib
+import os
 import signal
+import sys
 import threading
 
 _requested: list[int] = []  # the stop signals received (stop_on_sigterm's handler)
+_left_running: list[str] = []  # work that a stop left running in threads (`left_running`)
 
 
 def _note(signum, frame):
@@ -65,3 +68,21 @@ def held_interrupt():
         signal.signal(signal.SIGINT, previous)
     if caught:
         raise KeyboardInterrupt
+
+
+def left_running(what: str) -> None:
+    """Notes that a stop left `what` running in threads that nothing can cut short (XLA compiling:
+    it holds no GIL and checks no flag), so that `exit` does not wait for them."""
+    _left_running.append(what)
+
+
+def exit(status: int) -> None:
+    """Ends the script with `status`. Where a stop left work running in threads (`left_running`),
+    Python would wait for those threads at exit, as long as the work takes (a minute of compiling on
+    a 2-core CPU), after the script had said it stopped: the streams are flushed and the process
+    ends at once instead. The caller has closed its files and checkpointers by then."""
+    if not _left_running:
+        sys.exit(status)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)

@@ -22,7 +22,7 @@ import re
 import signal
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 from typing import Any, Callable, Mapping, Sequence
 
 import jax
@@ -31,6 +31,7 @@ import numpy as np
 from cmsac_jax import compile_cache
 from cmsac_jax import config as config_lib
 from cmsac_jax import figures
+from cmsac_jax import interrupts
 from cmsac_jax import parallel
 from cmsac_jax.checkpoint import Checkpointer, move_aside
 from cmsac_jax.interrupts import held_interrupt, raise_if_stopped
@@ -221,9 +222,19 @@ def compile_programs(programs: Mapping[str, tuple[Any, tuple]]) -> tuple[dict, f
     ShapeDtypeStructs), all at once: XLA compiles outside the GIL, so the evaluation program and
     `init` compile while the training chunk does. Returns ({name: compiled}, wall seconds)."""
     t = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=len(programs)) as pool:
-        futures = {name: pool.submit(lambda f=f, a=a: f.lower(*a).compile()) for name, (f, a) in programs.items()}
+    pool = ThreadPoolExecutor(max_workers=len(programs))
+    futures = {name: pool.submit(lambda f=f, a=a: f.lower(*a).compile()) for name, (f, a) in programs.items()}
+    try:
+        # waits a moment at a time: a Ctrl-C or SIGTERM stops the wait, not only the compile's end
+        while wait(futures.values(), timeout=0.2).not_done:
+            raise_if_stopped()
         compiled = {name: future.result() for name, future in futures.items()}
+    except KeyboardInterrupt:
+        pool.shutdown(wait=False, cancel_futures=True)
+        if not all(future.done() for future in futures.values()):
+            interrupts.left_running("compiling")
+        raise
+    pool.shutdown()
     return compiled, time.perf_counter() - t
 
 
@@ -390,8 +401,12 @@ def train_runs(
     # Every program the loop calls, compiled at once before it starts (after a restore, whose
     # shape check must refuse a mismatched config before any compilation).
     programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
-    with compile_cache.counting() as cache:
-        compiled, compile_s = compile_programs(programs)
+    try:
+        with compile_cache.counting() as cache:
+            compiled, compile_s = compile_programs(programs)
+    except KeyboardInterrupt:  # saves started before the compile (a sweep's missing actors) finish first
+        _close_all(checkpointers, raise_first=False)
+        raise
     run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
     print(cache.message("the training and evaluation programs", compile_s, len(programs)), file=sys.stderr)
     if state is None:

@@ -358,6 +358,72 @@ def test_a_sigterm_raises_nothing_where_it_lands_and_stops_at_the_next_check(mon
         signal.signal(signal.SIGTERM, outer)
 
 
+class _Blocking:
+    """A program whose compile blocks until `release` is set, as XLA's does for up to a minute on a
+    2-core CPU (in a thread of its own, holding no GIL)."""
+
+    def __init__(self):
+        import threading
+
+        self.release = threading.Event()
+
+    def lower(self, *args):
+        return self
+
+    def compile(self):
+        self.release.wait(30)
+        return "compiled"
+
+
+@pytest.mark.parametrize("stop", ["SIGINT", "SIGTERM"])
+def test_a_stop_during_the_compile_comes_at_once_not_after_it(monkeypatch, stop):
+    """A Ctrl-C or SIGTERM while the programs compile had waited for the compile to end (a minute
+    of the default config on this CPU) before train.py said it stopped; the compile is left running,
+    noted, so that train.py does not wait for its threads at exit either."""
+    import signal
+    import threading
+    import time
+
+    from cmsac_jax import interrupts
+    from cmsac_jax.runner import compile_programs
+
+    monkeypatch.setattr(interrupts, "_requested", [])
+    monkeypatch.setattr(interrupts, "_left_running", [])
+    program = _Blocking()
+    outer = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal (see the held_interrupt test)
+    interrupts.stop_on_sigterm()
+    threading.Timer(0.3, os.kill, (os.getpid(), getattr(signal, stop))).start()
+    t = time.perf_counter()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            compile_programs({"chunk": (program, ())})
+        assert time.perf_counter() - t < 5, "stopped while the compile went on"
+        assert interrupts._left_running == ["compiling"] and not program.release.is_set()
+    finally:
+        program.release.set()
+        for s, handler in outer.items():
+            signal.signal(s, handler)
+
+
+def test_a_script_stopped_during_a_compile_exits_at_once(tmp_path):
+    """`interrupts.exit` after `left_running`: the work's threads are not waited for."""
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "stopped.py"
+    script.write_text("import threading, time\n"
+                      "from cmsac_jax import interrupts\n"
+                      "threading.Thread(target=time.sleep, args=(60,)).start()  # not a daemon: Python waits\n"
+                      "interrupts.left_running('compiling')\n"
+                      "print('stopped', flush=False)\n"
+                      "interrupts.exit(130)\n")
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, cwd=ROOT, timeout=50)
+    assert (proc.returncode, proc.stdout) == (130, "stopped\n") and time.perf_counter() - t < 30
+
+
 def test_a_sigterm_stops_a_run_as_ctrl_c_does_and_names_the_resume(tmp_path):
     """`timeout`, `kill` and a scheduler's preemption send SIGTERM, whose Python default ended
     train.py at once, printing nothing: now the run stops before its next chunk, as a Ctrl-C, the
