@@ -367,20 +367,34 @@ def _saved_steps(path: str, best: bool = False) -> list[int]:
     return sorted(int(n) for n in os.listdir(directory) if n.isdigit()) if os.path.isdir(directory) else []
 
 
-def existing_output(out: str, folders: list[tuple[str, str]], step, default_out: bool) -> str:
+def default_out(paths: list[str], step) -> str:
+    """The output folder when --out is not given: <run>/eval (eval-<step> with --step) for one
+    --run, else evals/<a>-vs-<b> (-<step>)."""
+    if len(paths) == 1:
+        return os.path.join(paths[0], "eval" if step is None else f"eval-{step}")
+    return os.path.join("evals", "-vs-".join(default_names(paths)) + ("" if step is None else f"-{step}"))
+
+
+def existing_output(out: str, folders: list[tuple[str, str]], step, defaulted: list[str] | None) -> str:
     """Why an existing `out` is refused, and the way on. Where it holds the evaluation of a run at
     another step than the run's latest checkpoint (as `<run>/eval` does once a --resume trained on),
-    it names both steps: the folder's name alone would not tell that it is out of date."""
+    it names both steps: the folder's name alone would not tell that it is out of date. defaulted:
+    the --run paths when `out` is their default folder (None: --out named it), whose evaluation
+    names its runs as this one does; then, where every run's latest is one step, --step that step
+    is the way on."""
     refused = f"{out} already exists and is never overwritten"
     try:
         with open(os.path.join(out, "eval.json")) as f:
-            held = {os.path.realpath(e["path"]): int(e["step"]) for e in json.load(f)["runs"].values()}
+            entries = [(name, e["path"], int(e["step"])) for name, e in json.load(f)["runs"].items()
+                       if "best" not in e]  # a best/ actor's step is not the latest's
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
-        held = {}
+        entries = []
+    by_path = {os.path.realpath(path): step for _, path, step in entries}  # paths as given then, from where
+    by_name = {name: step for name, _, step in entries}
     moved = []
-    for _, path in folders if step is None else ():
+    for name, path in folders if step is None else ():
         steps = _saved_steps(path)
-        old = held.get(os.path.realpath(path))
+        old = by_path.get(os.path.realpath(path), by_name.get(name) if defaulted is not None else None)
         if steps and old is not None and old != steps[-1]:
             moved.append((path, old, steps[-1]))
     if not moved:
@@ -388,9 +402,10 @@ def existing_output(out: str, folders: list[tuple[str, str]], step, default_out:
     said = "; ".join(f"{path} at env step {old:,} (its latest checkpoint is now env step {new:,})"
                      for path, old, new in moved)
     way = "choose another folder with --out"
-    if default_out and len(folders) == 1:
-        path, _, new = moved[0]
-        way = f"evaluate the latest with --step {new} (it writes {os.path.join(path, f'eval-{new}')}), or {way}"
+    latest = {steps[-1] for _, path in folders if (steps := _saved_steps(path))}
+    if defaulted is not None and len(latest) == 1:
+        (new,) = latest
+        way = f"evaluate the latest with --step {new} (it writes {default_out(defaulted, new)}), or {way}"
     return f"{refused}: it holds the evaluation of {said}; {way}"
 
 
@@ -782,16 +797,10 @@ def main(argv=None) -> int:
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
     try:
         trajectories, mags, video_size = validate_args(args)
-        out = args.out
-        if out is None:
-            if len(args.run) == 1:
-                out = os.path.join(args.run[0], "eval" if args.step is None else f"eval-{args.step}")
-            else:
-                out = os.path.join("evals", "-vs-".join(default_names(args.run))
-                                   + ("" if args.step is None else f"-{args.step}"))
+        out = args.out or default_out(args.run, args.step)
         folders, sweeps = expand_runs(args.run)
         if os.path.exists(out):
-            raise EvalError(existing_output(out, folders, args.step, default_out=args.out is None))
+            raise EvalError(existing_output(out, folders, args.step, None if args.out else args.run))
         from cmsac_jax.run_dir import uncreatable
 
         problem = uncreatable(out)

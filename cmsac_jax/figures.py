@@ -31,11 +31,11 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     train.py and evaluate.py write, not for a file the user named.
 
     Panels whose labelled artists are the same (the histograms of every path) share one legend
-    under the whole figure. Otherwise the entries named in `shared` that two or more panels have
-    (the runs' colours, say) go into one legend under the figure, named once, and each panel that
-    has other labelled artists gets its own for them, under its x label and tick labels, in two
-    columns past two entries, or in one where two would be wider than the panel (and so run into
-    its neighbour's). Matplotlib's constrained layout then makes room for them, so a panel in a
+    under the whole figure. Otherwise, where two or more panels have an entry named in `shared`
+    (the runs' colours, say), those entries go into one legend under the figure, each named once,
+    and each panel that has other labelled artists gets its own for them, under its x label and
+    tick labels, in two columns past two entries, or in one where two would be wider than the
+    panel (and so run into its neighbour's). Matplotlib's constrained layout then makes room for them, so a panel in a
     grid's next row starts below the legends above it, and the figure grows by the legends'
     height, so that the panels keep theirs."""
     import matplotlib.pyplot as plt
@@ -59,7 +59,10 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     if len(labelled) > 1 and all(labels == labelled[0][2] for _, _, labels in labelled):
         under_figure(labelled[0][1], labelled[0][2])
         labelled = []
-    common = [label for label in dict.fromkeys(shared) if sum(label in labels for _, _, labels in labelled) > 1]
+    # where panels repeat an entry of `shared`, all of them go under the figure, in their order (the
+    # runs' colours: an MSAC run drawn in one panel only is named beside the C-MSAC runs)
+    repeated = any(sum(label in labels for _, _, labels in labelled) > 1 for label in shared)
+    common = [label for label in dict.fromkeys(shared) if repeated and any(label in l for _, _, l in labelled)]
     if common:
         handle = {label: h for _, handles, labels in reversed(labelled) for h, label in zip(handles, labels)}
         under_figure([handle[label] for label in common], common)

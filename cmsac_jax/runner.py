@@ -222,17 +222,18 @@ def compile_programs(programs: Mapping[str, tuple[Any, tuple]]) -> tuple[dict, f
     ShapeDtypeStructs), all at once: XLA compiles outside the GIL, so the evaluation program and
     `init` compile while the training chunk does. Returns ({name: compiled}, wall seconds)."""
     t = time.perf_counter()
-    pool = ThreadPoolExecutor(max_workers=len(programs))
-    futures = {name: pool.submit(lambda f=f, a=a: f.lower(*a).compile()) for name, (f, a) in programs.items()}
+    pool, futures = ThreadPoolExecutor(max_workers=len(programs)), {}
     try:
+        for name, (f, a) in programs.items():
+            futures[name] = pool.submit(lambda f=f, a=a: f.lower(*a).compile())
         # waits a moment at a time: a Ctrl-C or SIGTERM stops the wait, not only the compile's end
         while wait(futures.values(), timeout=0.2).not_done:
             raise_if_stopped()
         compiled = {name: future.result() for name, future in futures.items()}
     except KeyboardInterrupt:
         pool.shutdown(wait=False, cancel_futures=True)
-        if not all(future.done() for future in futures.values()):
-            interrupts.left_running("compiling")
+        if len(futures) < len(programs) or not all(future.done() for future in futures.values()):
+            interrupts.left_running("compiling")  # (a submit cut short may have started its thread)
         raise
     pool.shutdown()
     return compiled, time.perf_counter() - t
@@ -398,26 +399,6 @@ def train_runs(
         settle_best(r.out, resumed_from)
     bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
     checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts, *(b.ckpt for b in bests)]}.values())
-    # Every program the loop calls, compiled at once before it starts (after a restore, whose
-    # shape check must refuse a mismatched config before any compilation).
-    programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
-    try:
-        with compile_cache.counting() as cache:
-            compiled, compile_s = compile_programs(programs)
-    except KeyboardInterrupt:  # saves started before the compile (a sweep's missing actors) finish first
-        _close_all(checkpointers, raise_first=False)
-        raise
-    run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
-    print(cache.message("the training and evaluation programs", compile_s, len(programs)), file=sys.stderr)
-    if state is None:
-        state = init(*init_args)
-        for r in runs:
-            r.rows = []
-    for r in runs:
-        _rewrite_metrics(r.metrics_path, r.rows)
-        if r.rows:
-            episodes[runs.index(r)] = int(r.rows[-1].get("episodes", 0))
-
     def run_eval(state, env_steps: int) -> list[dict]:
         ev = jax.device_get(evaluate(state, eval_keys(env_steps)))
         # the training env's eval/... and each evaluation variant's eval/<variant>/...
@@ -434,12 +415,32 @@ def train_runs(
             out_rows.append(d)
         return out_rows
 
-    latest_eval = [{k: v for k, v in (r.rows[-1] if r.rows else {}).items() if k.startswith("eval/")} for r in runs]
-    if start_chunk == 0 and not runs[0].rows:
-        latest_eval = run_eval(state, 0)
-        for r, ev in zip(runs, latest_eval):
-            r.rows.append({"env_steps": 0, "episodes": 0, "wall_s": 0.0, "env_steps_per_s": 0.0, **ev})
-            _append(r.metrics_path, r.rows[-1])
+    # Every program the loop calls, compiled at once before it starts (after a restore, whose
+    # shape check must refuse a mismatched config before any compilation).
+    programs = loop_programs(abstract, init, run_chunk, evaluate, init_args if state is None else None, eval_keys(0))
+    try:  # a stop here (a Ctrl-C, or a SIGTERM during the compile) closes the checkpointers, as the loop's does
+        with compile_cache.counting() as cache:
+            compiled, compile_s = compile_programs(programs)
+        run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
+        print(cache.message("the training and evaluation programs", compile_s, len(programs)), file=sys.stderr)
+        if state is None:
+            state = init(*init_args)
+            for r in runs:
+                r.rows = []
+        for r in runs:
+            _rewrite_metrics(r.metrics_path, r.rows)
+            if r.rows:
+                episodes[runs.index(r)] = int(r.rows[-1].get("episodes", 0))
+
+        latest_eval = [{k: v for k, v in (r.rows[-1] if r.rows else {}).items() if k.startswith("eval/")} for r in runs]
+        if start_chunk == 0 and not runs[0].rows:
+            latest_eval = run_eval(state, 0)
+            for r, ev in zip(runs, latest_eval):
+                r.rows.append({"env_steps": 0, "episodes": 0, "wall_s": 0.0, "env_steps_per_s": 0.0, **ev})
+                _append(r.metrics_path, r.rows[-1])
+    except KeyboardInterrupt:  # saves started before it (a resumed sweep's missing actors) finish first
+        _close_all(checkpointers, raise_first=False)
+        raise
 
     chunk_steps = steps_per_chunk(base_cfg)
     n_chunks = num_chunks(base_cfg)

@@ -471,6 +471,41 @@ def test_an_evaluation_left_behind_by_a_resume_is_named_with_the_step_to_evaluat
     assert not (grown / f"eval-{last}").exists()
 
 
+def test_an_existing_evaluation_is_told_apart_by_the_steps_it_holds(tmp_path, monkeypatch):
+    """The runs an existing eval.json holds, against each run's latest checkpoint: matched by path
+    (as given then, from where evaluate.py ran then) or, in the runs' default folder, by name; a
+    --step best evaluation's step is not the latest's; a sweep's runs at one latest step get --step."""
+    def run(path, steps):
+        for step in steps:
+            (path / "checkpoints" / str(step)).mkdir(parents=True)
+        return path
+
+    def evaluation(out, entries):
+        out.mkdir(parents=True)
+        (out / "eval.json").write_text(json.dumps({"runs": entries}))
+        return str(out)
+
+    monkeypatch.chdir(tmp_path)
+    r = run(tmp_path / "r", [400, 800])
+    out = evaluation(r / "eval", {"r": {"path": "elsewhere/r", "step": 400}})  # evaluated from another folder
+    message = evaluate.existing_output(out, [("r", "r")], None, ["r"])
+    assert "holds the evaluation of r at env step 400 (its latest checkpoint is now env step 800)" in message, message
+    assert f"--step 800 (it writes {os.path.join('r', 'eval-800')})" in message
+    assert evaluate.existing_output(out, [("r", "r")], None, None).endswith("; choose another folder with --out"), \
+        "a folder named by --out: only a run's own path tells that it is this run's evaluation"
+
+    best = evaluation(tmp_path / "b", {"r": {"path": str(r), "step": 400, "best": {"metric": "m", "value": 1}}})
+    assert evaluate.existing_output(best, [("r", str(r))], None, None).endswith("never overwritten; choose another "
+                                                                               "folder with --out")
+
+    sweep = tmp_path / "s"
+    members = [("s/run-000", str(run(sweep / "run-000", [400, 800]))), ("s/run-001", str(run(sweep / "run-001", [800])))]
+    out = evaluation(sweep / "eval", {name: {"path": path, "step": 400} for name, path in members})
+    message = evaluate.existing_output(out, members, None, [str(sweep)])
+    assert message.count("(its latest checkpoint is now env step 800)") == 2, message
+    assert f"--step 800 (it writes {sweep / 'eval-800'})" in message
+
+
 def test_a_checkpoint_that_does_not_match_its_config_is_refused(smoke_run, tmp_path, capsys):
     import shutil
 
@@ -598,6 +633,21 @@ def test_separate_runs_keep_one_colour_and_a_single_evaluation_shows(tmp_path, s
     assert color(returns, "a: phase 0 (lift)") != color(returns, "b: phase 0 (lift)")
     triangle = next(line for line in variants.lines if line.get_gid() == "b: triangle")
     assert len(triangle.get_xdata()) == 1 and triangle.get_marker() == "o", "one point: drawn as a marker"
+
+
+def test_an_msac_run_drawn_in_one_panel_is_named_with_the_other_runs(tmp_path, saved_figures):
+    """The runs' colours go under the figure together: an MSAC run has no constraint panels, and was
+    left in the returns panel's legend while the C-MSAC runs were named under the figure."""
+    from cmsac_jax.runner import plot_learning_curves
+
+    cmsac = [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": s, "J/phase0": s, "threshold/phase0": 1.0,
+              "phase_fraction/phase0": 0.5} for s in (1, 2)]
+    msac = [{"env_steps": s, "eval/env_steps": s, "eval/return_phase0": s / 2} for s in (1, 2)]
+    plot_learning_curves({"cmsac": cmsac, "msac": msac}, str(tmp_path / "c.png"), ("lift",), evaluated={"cmsac": 2, "msac": 2})
+    (fig,) = saved_figures
+    assert [t.get_text() for t in fig.legends[0].get_texts()] == ["cmsac", "msac"]
+    for ax in fig.axes:
+        assert not {"cmsac", "msac"} & {t.get_text() for t in ax.get_legend().get_texts()}
 
 
 def test_the_learning_curves_mark_the_evaluated_checkpoint(tmp_path, saved_figures):

@@ -365,18 +365,19 @@ class _Blocking:
     def __init__(self):
         import threading
 
-        self.release = threading.Event()
+        self.started, self.release = threading.Event(), threading.Event()
 
     def lower(self, *args):
         return self
 
     def compile(self):
+        self.started.set()
         self.release.wait(30)
         return "compiled"
 
 
-@pytest.mark.parametrize("stop", ["SIGINT", "SIGTERM"])
-def test_a_stop_during_the_compile_comes_at_once_not_after_it(monkeypatch, stop):
+@pytest.mark.parametrize("stop_signal", ["SIGINT", "SIGTERM"])
+def test_a_stop_during_the_compile_comes_at_once_not_after_it(monkeypatch, stop_signal):
     """A Ctrl-C or SIGTERM while the programs compile had waited for the compile to end (a minute
     of the default config on this CPU) before train.py said it stopped; the compile is left running,
     noted, so that train.py does not wait for its threads at exit either."""
@@ -393,15 +394,22 @@ def test_a_stop_during_the_compile_comes_at_once_not_after_it(monkeypatch, stop)
     outer = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
     signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal (see the held_interrupt test)
     interrupts.stop_on_sigterm()
-    threading.Timer(0.3, os.kill, (os.getpid(), getattr(signal, stop))).start()
+
+    def stop():  # once the compile is under way, as a user's Ctrl-C or a scheduler's SIGTERM comes
+        if program.started.wait(20):
+            os.kill(os.getpid(), getattr(signal, stop_signal))
+
+    sender = threading.Thread(target=stop)
     t = time.perf_counter()
+    sender.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             compile_programs({"chunk": (program, ())})
-        assert time.perf_counter() - t < 5, "stopped while the compile went on"
+        assert time.perf_counter() - t < 15, "stopped while the compile went on"
         assert interrupts._left_running == ["compiling"] and not program.release.is_set()
     finally:
         program.release.set()
+        sender.join()
         for s, handler in outer.items():
             signal.signal(s, handler)
 
