@@ -26,10 +26,35 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-# Headless offscreen rendering for --video; must be set before mujoco is imported. Only then:
-# with MUJOCO_GL=egl, importing mujoco fails on a machine without libEGL, video or not.
-if "--video" in sys.argv:
-    os.environ.setdefault("MUJOCO_GL", "egl")
+
+
+def egl_missing() -> bool:
+    """Whether no EGL library loads, looked for as PyOpenGL looks for it: with MUJOCO_GL=egl,
+    importing mujoco itself fails without one (an AttributeError deep in PyOpenGL), video or not."""
+    import ctypes
+    import ctypes.util
+
+    for name in dict.fromkeys(filter(None, (ctypes.util.find_library("EGL"), "libEGL.so.1", "libEGL.so"))):
+        try:
+            ctypes.CDLL(name)
+            return False
+        except OSError:
+            continue
+    return True
+
+
+NO_EGL = ("this machine has no EGL library (libEGL.so.1), which offscreen rendering with MUJOCO_GL=egl needs: "
+          "install one (`apt-get install libegl1 libgl1`, or the GPU driver's EGL), or use OSMesa "
+          "(`apt-get install libosmesa6`, MUJOCO_GL=osmesa)")
+# Headless offscreen rendering for --video; must be set before mujoco is imported. Only then, and
+# only where an EGL library loads: a GPU machine may have none (mujoco would not import), and then
+# the evaluation goes on without videos (GL_PROBLEM says why).
+GL_PROBLEM = None
+if "--video" in sys.argv and not os.environ.get("MUJOCO_GL"):
+    if egl_missing():
+        GL_PROBLEM = NO_EGL
+    else:
+        os.environ["MUJOCO_GL"] = "egl"
 
 EVAL_SEED = 20230502  # fixed: evaluations of one checkpoint agree exactly
 TERMINATIONS = ("term_ball_edge", "term_ground", "term_anchor_low", "term_nonfinite")
@@ -796,6 +821,9 @@ def main(argv=None) -> int:
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
     try:
+        if os.environ.get("MUJOCO_GL", "").strip().lower() == "egl" and egl_missing():  # before mujoco is imported
+            raise EvalError(f"MUJOCO_GL=egl is set, but {NO_EGL}; or unset MUJOCO_GL (evaluate.py then evaluates "
+                            "without videos)")
         trajectories, mags, video_size = validate_args(args)
         out = args.out or default_out(args.run, args.step)
         folders, sweeps = expand_runs(args.run)
@@ -915,6 +943,10 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     bar = tqdm(total=len(runs), desc="evaluating", file=sys.stderr, disable=not progress)
     result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
     video_note = None
+    if video and GL_PROBLEM:
+        video_note = f"videos skipped (the evaluation itself is complete): {GL_PROBLEM}"
+        print(f"note: --video: {GL_PROBLEM}; evaluating without videos", file=sys.stderr)
+        video = None
     programs = {}  # runs with the same env and networks share one program
 
     stems = file_names([run.name for run in runs])  # the videos' file names

@@ -711,6 +711,41 @@ def test_eval_md_says_when_the_videos_were_skipped(evaluated, tmp_path):
     assert md.endswith("## Videos\n\nvideos skipped (the evaluation itself is complete): no OpenGL context\n"), md[-300:]
 
 
+def test_video_on_a_machine_without_egl_evaluates_and_says_why_there_are_none(smoke_run, tmp_path, monkeypatch,
+                                                                           capsys):
+    """A GPU machine with no EGL library: with MUJOCO_GL=egl set, as --video set it, importing mujoco
+    itself failed (an AttributeError in PyOpenGL), so evaluate.py crashed before evaluating anything.
+    Without an EGL library it leaves MUJOCO_GL unset, evaluates, and names what to install."""
+    monkeypatch.setattr(evaluate, "GL_PROBLEM", evaluate.NO_EGL)  # as the import found it on that machine
+    out = tmp_path / "o"
+    assert evaluate.main(["--run", str(smoke_run[0]), "--trajectories", "ellipse", "--episodes", "2",
+                          "--disturbance", "", "--video", "--out", str(out), "--no-progress"]) == 0
+    result = json.loads((out / "eval.json").read_text())
+    assert result["videos"] == [] and not list(out.glob("*.mp4"))
+    assert result["video_skipped"] == "videos skipped (the evaluation itself is complete): " + evaluate.NO_EGL
+    assert np.isfinite(result["runs"]["smoke"]["trajectories"]["ellipse"]["target_reward_mean"]), "evaluated all the same"
+    assert "note: --video: this machine has no EGL library (libEGL.so.1)" in capsys.readouterr().err
+    assert "apt-get install libegl1" in evaluate.NO_EGL
+
+
+def test_mujoco_gl_egl_set_on_a_machine_without_egl_is_refused_naming_the_fix(smoke_run, tmp_path, monkeypatch,
+                                                                            capsys):
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    monkeypatch.setattr(evaluate, "egl_missing", lambda: True)
+    assert evaluate.main(["--run", str(smoke_run[0]), "--out", str(tmp_path / "o"), "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "MUJOCO_GL=egl is set, but this machine has no EGL library (libEGL.so.1)" in err, err
+    assert "or unset MUJOCO_GL (evaluate.py then evaluates without videos)" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_egl_probe_finds_the_library_that_renders_the_videos_here(evaluated):
+    """The videos of `evaluated` were rendered with MUJOCO_GL=egl: the probe must find that EGL."""
+    _, out, _ = evaluated
+    assert json.loads((out / "eval.json").read_text())["videos"]
+    assert not evaluate.egl_missing()
+
+
 def test_a_run_that_may_still_be_training_is_named(tmp_path, capsys):
     """No summary.json, or one of fewer env steps than its latest checkpoint (a --resume to a longer
     run, going on or stopped): the run is named, as its checkpoint may not be its last."""
