@@ -27,7 +27,6 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 
-
 def egl_missing() -> bool:
     """Whether no EGL library loads, looked for as PyOpenGL looks for it: with MUJOCO_GL=egl,
     importing mujoco itself fails without one (an AttributeError deep in PyOpenGL), video or not."""
@@ -414,8 +413,8 @@ def existing_output(out: str, folders: list[tuple[str, str]], step, defaulted: l
                        if "best" not in e]  # a best/ actor's step is not the latest's
     except (OSError, ValueError, KeyError, TypeError, AttributeError):
         entries = []
-    by_path = {os.path.realpath(path): step for _, path, step in entries}  # paths as given then, from where
-    by_name = {name: step for name, _, step in entries}
+    by_path = {os.path.realpath(path): held for _, path, held in entries}  # paths as given then, from where
+    by_name = {name: held for name, _, held in entries}
     moved = []
     for name, path in folders if step is None else ():
         steps = _saved_steps(path)
@@ -625,7 +624,6 @@ def plot_results(result: dict, metrics: dict, out: str, phase_names: tuple[str, 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
     from matplotlib.ticker import MaxNLocator
 
     from cmsac_jax.figures import panel_grid, save_with_legends_below

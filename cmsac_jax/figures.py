@@ -35,9 +35,9 @@ def save_with_legends_below(fig: Any, axes: Sequence[Any], path: str, dpi: int =
     (the runs' colours, say), those entries go into one legend under the figure, each named once,
     and each panel that has other labelled artists gets its own for them, under its x label and
     tick labels, in two columns past two entries, or in one where two would be wider than the
-    panel (and so run into its neighbour's). Matplotlib's constrained layout then makes room for them, so a panel in a
-    grid's next row starts below the legends above it, and the figure grows by the legends'
-    height, so that the panels keep theirs."""
+    panel (and so run into its neighbour's). Matplotlib's constrained layout then makes room for
+    them, so a panel in a grid's next row starts below the legends above it, and the figure grows
+    by the legends' height, so that the panels keep theirs."""
     import matplotlib.pyplot as plt
     from matplotlib.transforms import ScaledTranslation
 

@@ -770,5 +770,5 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
         span = (min(ax.get_xlim()[0] for ax in drawn), max(ax.get_xlim()[1] for ax in drawn))
         for ax in drawn:
             ax.set_xlim(span)
-    # the runs' (or groups') colours are named once, under the figure, where every panel has them
+    # the runs' (or groups') colours are named once, under the figure, where panels repeat them
     figures.save_with_legends_below(fig, axes, path, vector=True, shared=list(colors) if several else ())

@@ -725,7 +725,8 @@ def test_video_on_a_machine_without_egl_evaluates_and_says_why_there_are_none(sm
     assert result["video_skipped"] == "videos skipped (the evaluation itself is complete): " + evaluate.NO_EGL
     assert np.isfinite(result["runs"]["smoke"]["trajectories"]["ellipse"]["target_reward_mean"]), "evaluated all the same"
     assert "note: --video: this machine has no EGL library (libEGL.so.1)" in capsys.readouterr().err
-    assert "apt-get install libegl1" in evaluate.NO_EGL
+    assert "## Videos\n\nvideos skipped (the evaluation itself is complete): this machine has no EGL library" in \
+        (out / "eval.md").read_text()
 
 
 def test_mujoco_gl_egl_set_on_a_machine_without_egl_is_refused_naming_the_fix(smoke_run, tmp_path, monkeypatch,
