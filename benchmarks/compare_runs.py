@@ -157,19 +157,18 @@ def _curve(name: str, group: list[list[dict]], x_of, y_of, said: set,
     return np.asarray(xs), np.asarray([[d[x] for x in xs] for d in per_run])
 
 
-TITLE_WIDTH = 125  # characters of the suptitle that the 13-inch figure holds on one line
+TITLE_WIDTH = 95  # characters of the suptitle that the 10-inch figure holds on one line
 
 
 def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.ticker import EngFormatter, MaxNLocator
 
-    from cmsac_jax.figures import save_with_legends_below
+    from cmsac_jax.figures import panel_grid, save_with_legends_below
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.6))
+    fig, axes = panel_grid(3, 5.0, 3.6)  # two a row, 10 inches wide: a paper's page (one row was 13)
     threshold, said = None, set()
     for i, (name, group) in enumerate(runs.items()):
         color = f"C{i % 10}"  # one per group in every panel, whichever panels it is drawn in

@@ -174,6 +174,8 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys, monk
     compare_runs.plot(runs, str(tmp_path / "curves.png"), "t")
     assert (tmp_path / "curves.png").stat().st_size > 0
     assert saved[0].get_suptitle() == "t (a group: mean of its runs, band: their min to max)", "what the band is"
+    assert len({round(ax.get_position().x0, 3) for ax in saved[0].axes}) == 2, "two panels a row (one row was 13 in)"
+    assert saved[0].get_size_inches()[0] <= 10.5, "a width a paper's page takes"
     long = "paper S-curve: C-MSAC and MSAC (H200), 8 seeds each, two vmapped programs of 4 seeds per algorithm"
     compare_runs.plot(runs, str(tmp_path / "curves.png"), long)
     lines = saved[1].get_suptitle().split("\n")
