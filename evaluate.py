@@ -27,9 +27,11 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 
+@functools.lru_cache(maxsize=None)
 def egl_missing() -> bool:
     """Whether no EGL library loads, looked for as PyOpenGL looks for it: with MUJOCO_GL=egl,
-    importing mujoco itself fails without one (an AttributeError deep in PyOpenGL), video or not."""
+    importing mujoco itself fails without one (an AttributeError deep in PyOpenGL), video or not.
+    Probed once a process (`ldconfig` runs under find_library): the import's check and main's."""
     import ctypes
     import ctypes.util
 
@@ -415,20 +417,19 @@ def existing_output(out: str, folders: list[tuple[str, str]], step, defaulted: l
         entries = []
     by_path = {os.path.realpath(path): held for _, path, held in entries}  # paths as given then, from where
     by_name = {name: held for name, _, held in entries}
+    latest = {path: steps[-1] for _, path in folders if (steps := _saved_steps(path))}
     moved = []
     for name, path in folders if step is None else ():
-        steps = _saved_steps(path)
         old = by_path.get(os.path.realpath(path), by_name.get(name) if defaulted is not None else None)
-        if steps and old is not None and old != steps[-1]:
-            moved.append((path, old, steps[-1]))
+        if path in latest and old is not None and old != latest[path]:
+            moved.append((path, old, latest[path]))
     if not moved:
         return f"{refused}; choose another folder with --out"
     said = "; ".join(f"{path} at env step {old:,} (its latest checkpoint is now env step {new:,})"
                      for path, old, new in moved)
     way = "choose another folder with --out"
-    latest = {steps[-1] for _, path in folders if (steps := _saved_steps(path))}
-    if defaulted is not None and len(latest) == 1:
-        (new,) = latest
+    if defaulted is not None and len(set(latest.values())) == 1:
+        (new,) = set(latest.values())
         way = f"evaluate the latest with --step {new} (it writes {default_out(defaulted, new)}), or {way}"
     return f"{refused}: it holds the evaluation of {said}; {way}"
 

@@ -682,7 +682,7 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
             label = "_nolegend_"
         else:
             key = (id(ax), who, what)
-            label = "_nolegend_" if key in labelled else f"{who}: {what}"  # a group's first line only"
+            label = "_nolegend_" if key in labelled else f"{who}: {what}"  # a group's first line only
             labelled.add(key)
         line = ax.plot(x, y, ls=style, color=colors[who], label=label, **thin, **marker)[0]
         line.set_gid(f"{who}: {what}")
@@ -747,13 +747,14 @@ def plot_learning_curves(runs: Mapping[str, list[dict]], path: str, phase_names:
                 what = "best/" if len(runs) == 1 else f"{name}: best/"
                 ax.axvline(step, ls=":", lw=1, color="0.45", label=f"{what} (env step {step:,})")
             at = set((evaluated or {}).values())
-            for name, step in (evaluated or {}).items() if len(at) > 1 else ():
-                ax.axvline(step, ls="-.", lw=1, color=colors[group_of[name]], label="_nolegend_",
-                           gid=f"{name}: evaluated")
-            if len(at) > 1:
-                ax.plot([], [], ls="-.", lw=1, color="0.35", label="evaluated (each run's step, in its colour)")
+            if len(at) == 1:
+                (step,) = at
+                ax.axvline(step, ls="-.", lw=1, color="0.3", label=f"evaluated (env step {step:,})", gid="evaluated")
             elif at:
-                ax.axvline(*at, ls="-.", lw=1, color="0.3", label=f"evaluated (env step {min(at):,})", gid="evaluated")
+                for name, step in evaluated.items():
+                    ax.axvline(step, ls="-.", lw=1, color=colors[group_of[name]], label="_nolegend_",
+                               gid=f"{name}: evaluated")
+                ax.plot([], [], ls="-.", lw=1, color="0.35", label="evaluated (each run's step, in its colour)")
         ax.set_title(title.replace("dashed: threshold", "grey dots: threshold") if several else title, fontsize=9)
         ax.set_xlabel("env steps")
         ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 120k, 1.5M: whole counts ran into each other
