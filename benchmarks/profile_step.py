@@ -18,6 +18,10 @@ one program saves or costs.
 
   python benchmarks/profile_step.py --config configs/paper_ellipse_cmsac.yaml \
       --out runs/bench/profile_step.json
+
+`--runs R` times every part for R runs at once, vmapped as a sweep's program runs them (each run's
+carry is a copy of one run's; the iteration row is `vmap(chunk)` of R runs with their own seeds):
+set it beside `--runs 1` in one call to see which parts a sweep's scaling loses in.
 """
 
 from __future__ import annotations
@@ -53,6 +57,8 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--iterations", type=cli.positive, default=50, help="repeats of each part in its timed scan")
     ap.add_argument("--parts", default=None, help="comma-separated subset of the parts to time")
+    ap.add_argument("--runs", type=cli.positive, default=1,
+                    help="time every part for this many runs at once, vmapped as in a sweep (default 1: no vmap)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
     wanted = args.parts.split(",") if args.parts else list(PARTS)
@@ -128,14 +134,24 @@ def main():
         "updates": (updates, (state.learner, key), "G updates"),
     }
     assert tuple(parts) == PARTS, "PARTS names every part, in order"
+    runs = args.runs
+    if runs > 1:  # R copies of each part's carry, the body vmapped over them
+        copies = lambda tree: jax.tree.map(lambda x: jnp.broadcast_to(x, (runs, *jnp.shape(x))), tree)
+        parts = {name: (jax.vmap(body), copies(carry), what) for name, (body, carry, what) in parts.items()}
     rows = []
     for name in wanted:
         body, carry, what = parts[name]
         ms = 1e3 * timed_scan(body, carry, k)
         rows.append({"part": name, "what": what, "ms_per_iteration": ms})
         print(f"{name:14s} {ms:9.3f} ms", flush=True)
+        del carry
 
-    compiled = trainer.run_chunk.lower(state).compile()
+    if runs > 1:
+        del parts, state, replay, es
+        state = jax.jit(jax.vmap(trainer.init, in_axes=(0, None)))(jax.random.split(jax.random.PRNGKey(0), runs), hp)
+        compiled = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0).lower(state).compile()
+    else:
+        compiled = trainer.run_chunk.lower(state).compile()
     state, m = compiled(state)
     jax.block_until_ready(m)
     t = time.perf_counter()
@@ -145,7 +161,8 @@ def main():
     rows.append({"part": "iteration", "what": "the real training iteration", "ms_per_iteration": whole})
     for r in rows:
         r["fraction_of_iteration"] = r["ms_per_iteration"] / whole
-    report(f"one training iteration: {cfg.algo.name}, {n} envs, G={cfg.train.updates_per_step}, "
+    report(f"one training iteration{f' of {runs} runs at once' if runs > 1 else ''}: {cfg.algo.name}, {n} envs, "
+           f"G={cfg.train.updates_per_step}, "
            f"batch {cfg.algo.batch_size}, capacity {cfg.train.buffer_capacity:,}", rows, args.out)
 
 
