@@ -570,7 +570,7 @@ def write_markdown(result: dict, path: str) -> None:
         lines += over_seeds_markdown(result["over_seeds"], trajs, mags)
     if result.get("videos") or result.get("video_skipped"):
         lines += ["", "## Videos", ""] + [f"- {v}" for v in result["videos"]]
-        if result.get("video_skipped"):  # --video asked for, and rendering failed
+        if result.get("video_skipped"):  # --video asked for, and no renderer or rendering failed
             lines += [""] * bool(result["videos"]) + [result["video_skipped"]]
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
@@ -942,7 +942,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     bar = tqdm(total=len(runs), desc="evaluating", file=sys.stderr, disable=not progress)
     result = {"episodes": episodes, "seed": EVAL_SEED, "runs": {}, "videos": []}
     video_note = None
-    if video and GL_PROBLEM:
+    no_renderer = bool(video and GL_PROBLEM)
+    if no_renderer:
         video_note = f"videos skipped (the evaluation itself is complete): {GL_PROBLEM}"
         print(f"note: --video: {GL_PROBLEM}; evaluating without videos", file=sys.stderr)
         video = None
@@ -1004,7 +1005,8 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
     print(f"wrote {out}/eval.json and eval.md ({len(programs)} evaluation program{'s' * (len(programs) != 1)} "
           f"for {len(runs)} run{'s' * (len(runs) != 1)}: runs with the same env and networks share one)")
     if video_note:
-        print("  no videos: rendering failed (why: eval.md's Videos, and above)")
+        why = "this machine cannot render offscreen" if no_renderer else "rendering failed"
+        print(f"  no videos: {why} (why: eval.md's Videos, and above)")
     for name, r in result["runs"].items():
         for t, s in r["trajectories"].items():
             print(f"  {name} {t}: target {s['target_reward_mean']:.3f} ± {s['target_reward_std']:.3f}, "

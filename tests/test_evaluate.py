@@ -724,7 +724,9 @@ def test_video_on_a_machine_without_egl_evaluates_and_says_why_there_are_none(sm
     assert result["videos"] == [] and not list(out.glob("*.mp4"))
     assert result["video_skipped"] == "videos skipped (the evaluation itself is complete): " + evaluate.NO_EGL
     assert np.isfinite(result["runs"]["smoke"]["trajectories"]["ellipse"]["target_reward_mean"]), "evaluated all the same"
-    assert "note: --video: this machine has no EGL library (libEGL.so.1)" in capsys.readouterr().err
+    captured = capsys.readouterr()
+    assert "note: --video: this machine has no EGL library (libEGL.so.1)" in captured.err
+    assert "no videos: this machine cannot render offscreen" in captured.out, "not called a failed rendering"
     assert "## Videos\n\nvideos skipped (the evaluation itself is complete): this machine has no EGL library" in \
         (out / "eval.md").read_text()
 
