@@ -24,6 +24,7 @@ from typing import Any, Callable, Optional
 
 import jax
 import jax.numpy as jnp
+from jax.experimental.compute_on import compute_on
 import optax
 from brax.envs.base import Env, State
 from flax import struct
@@ -320,9 +321,20 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
                                         unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
+    def learn_if_started(learner, replay, key, hp, do_update):
+        _, metric_shapes = jax.eval_shape(learn, learner, replay, key, hp)
+        skip = lambda learner: (learner, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), metric_shapes))
+        return jax.lax.cond(do_update, lambda l: learn(l, replay, key, hp), skip, learner)
+
     def iteration(state: TrainState, _):
         hp = state.hparams
         rng, k_act, k_random, k_reset, k_learn = jax.random.split(state.rng, 5)
+        do_update = state.env_steps + train.num_envs >= train.learning_starts
+        if train.overlap_updates:
+            # a call of its own on GPU stream 1, independent of the env step below: it reads the
+            # buffer before this iteration's insert, so the two can run at once
+            with compute_on("gpu_stream:1"):
+                learner, metrics = jax.jit(learn_if_started)(state.learner, state.replay, k_learn, hp, do_update)
         env_state = state.env_state
         explore = jax.random.uniform(k_random, (train.num_envs, env.action_size), minval=-1.0, maxval=1.0)
         action = jnp.where(
@@ -354,10 +366,8 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         fresh = jax.vmap(env.reset)(jax.random.split(k_reset, train.num_envs))
         env_state = where_copies(done, fresh, stepped)
 
-        do_update = env_steps >= train.learning_starts
-        _, metric_shapes = jax.eval_shape(learn, state.learner, replay, k_learn, hp)
-        skip = lambda learner: (learner, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), metric_shapes))
-        learner, metrics = jax.lax.cond(do_update, lambda l: learn(l, replay, k_learn, hp), skip, state.learner)
+        if not train.overlap_updates:
+            learner, metrics = learn_if_started(state.learner, replay, k_learn, hp, do_update)
 
         new_state = state.replace(
             learner=learner, env_state=env_state, episode_return=episode_return, episode_length=episode_length,
