@@ -103,19 +103,6 @@ def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
     return jnp.where(n > 0, jnp.sum(values * weights) / jnp.maximum(n, 1e-9), jnp.nan)
 
 
-def _on_stream(f: Callable, stream: int) -> Callable:
-    """`f` as a call that XLA runs on GPU stream `stream` (ignored on other backends).
-
-    jax.experimental.compute_on's function form: named compute_on2 in jax 0.10, compute_on after."""
-    import inspect
-
-    from jax._src import core
-    from jax.experimental import compute_on as api
-
-    wrap = api.compute_on if "out_memory_spaces" in inspect.signature(api.compute_on).parameters else api.compute_on2
-    return wrap(f, compute_type=f"gpu_stream:{stream}", out_memory_spaces=core.MemorySpace.Device)
-
-
 # algo.matmul_precision -> the jax matmul precision the networks are traced under.
 _PRECISIONS = {"default": None, "bfloat16": "BF16_BF16_F32"}
 
@@ -343,9 +330,9 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         rng, k_act, k_random, k_reset, k_learn = jax.random.split(state.rng, 5)
         do_update = state.env_steps + train.num_envs >= train.learning_starts
         if train.overlap_updates:
-            # a call of its own on GPU stream 1, independent of the env step below: it reads the
-            # buffer before this iteration's insert, so the two can run at once
-            learner, metrics = _on_stream(learn_if_started, 1)(state.learner, state.replay, k_learn, hp, do_update)
+            # independent of the env step below (it reads the buffer before this iteration's insert),
+            # so the concurrent CUDA graphs (gpu_graphs.py) can run the two at once
+            learner, metrics = learn_if_started(state.learner, state.replay, k_learn, hp, do_update)
         env_state = state.env_state
         explore = jax.random.uniform(k_random, (train.num_envs, env.action_size), minval=-1.0, maxval=1.0)
         action = jnp.where(
