@@ -103,6 +103,32 @@ def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
     return jnp.where(n > 0, jnp.sum(values * weights) / jnp.maximum(n, 1e-9), jnp.nan)
 
 
+def _on_stream(f: Callable, stream: int) -> Callable:
+    """`f` as one call that XLA:GPU runs on stream `stream`, asynchronously to the main stream
+    (XLA's explicit stream annotation; ignored on other backends).
+
+    jax.experimental.compute_on traces `f` under the annotation, which then lands on every op
+    inside it, reductions' bodies included, and XLA's pass that wraps annotated ops fails on
+    those (jax 0.11, on an H100). Here `f` is traced plainly and only its call is annotated."""
+    from jax._src import core
+    from jax._src.compute_on import compute_on_p
+    from jax._src.interpreters import partial_eval as pe
+
+    def call(*args):
+        flat, tree = jax.tree.flatten(args)
+        closed, out_shape = jax.make_jaxpr(lambda *xs: f(*jax.tree.unflatten(tree, xs)), return_shape=True)(*flat)
+        consts = []
+        if any(isinstance(c, core.Tracer) for c in closed.consts):
+            closed, consts = pe.separate_consts(closed)
+        out_flat, out_tree = jax.tree.flatten(out_shape)
+        outs = compute_on_p.bind(*consts, *flat, jaxpr=closed, compute_type=f"gpu_stream:{stream}",
+                                 out_memory_spaces=(core.MemorySpace.Device,) * len(out_flat),
+                                 compiler_options_json=None)
+        return jax.tree.unflatten(out_tree, outs)
+
+    return call
+
+
 # algo.matmul_precision -> the jax matmul precision the networks are traced under.
 _PRECISIONS = {"default": None, "bfloat16": "BF16_BF16_F32"}
 
@@ -331,8 +357,8 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         do_update = state.env_steps + train.num_envs >= train.learning_starts
         if train.overlap_updates:
             # independent of the env step below (it reads the buffer before this iteration's insert),
-            # so the concurrent CUDA graphs (gpu_graphs.py) can run the two at once
-            learner, metrics = learn_if_started(state.learner, state.replay, k_learn, hp, do_update)
+            # on a stream of its own so that the GPU runs the two at once
+            learner, metrics = _on_stream(learn_if_started, 1)(state.learner, state.replay, k_learn, hp, do_update)
         env_state = state.env_state
         explore = jax.random.uniform(k_random, (train.num_envs, env.action_size), minval=-1.0, maxval=1.0)
         action = jnp.where(
