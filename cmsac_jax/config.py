@@ -110,10 +110,6 @@ class TrainConfig:
     # How many of an iteration's updates_per_step gradient updates one loop body holds
     # (lax.scan's unroll; it must divide updates_per_step). Same results, another program.
     update_unroll: int = 1
-    # Run an iteration's updates beside its env step, on a second GPU stream: the updates then
-    # sample the buffer as it was before this iteration's num_envs rows went in (a lag of one
-    # iteration). False: the env step, the insert, then the updates, as in the paper.
-    overlap_updates: bool = False
     # Devices to train on (the first so many of jax.devices()); null: every visible device.
     # Results match one device's within float tolerance (see cmsac_jax/parallel.py).
     devices: int | None = None

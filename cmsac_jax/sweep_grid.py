@@ -42,7 +42,6 @@ _WHY_NOT = {
     "algo.network_kernel": _STRUCTURE,
     "algo.critic_inputs": _STRUCTURE,
     "train.update_unroll": _STRUCTURE,
-    "train.overlap_updates": _STRUCTURE,
 }
 
 

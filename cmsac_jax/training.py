@@ -103,32 +103,6 @@ def _masked_mean(values: jax.Array, weights: jax.Array) -> jax.Array:
     return jnp.where(n > 0, jnp.sum(values * weights) / jnp.maximum(n, 1e-9), jnp.nan)
 
 
-def _on_stream(f: Callable, stream: int) -> Callable:
-    """`f` as one call that XLA:GPU runs on stream `stream`, asynchronously to the main stream
-    (XLA's explicit stream annotation; ignored on other backends).
-
-    jax.experimental.compute_on traces `f` under the annotation, which then lands on every op
-    inside it, reductions' bodies included, and XLA's pass that wraps annotated ops fails on
-    those (jax 0.11, on an H100). Here `f` is traced plainly and only its call is annotated."""
-    from jax._src import core
-    from jax._src.compute_on import compute_on_p
-    from jax._src.interpreters import partial_eval as pe
-
-    def call(*args):
-        flat, tree = jax.tree.flatten(args)
-        closed, out_shape = jax.make_jaxpr(lambda *xs: f(*jax.tree.unflatten(tree, xs)), return_shape=True)(*flat)
-        consts = []
-        if any(isinstance(c, core.Tracer) for c in closed.consts):
-            closed, consts = pe.separate_consts(closed)
-        out_flat, out_tree = jax.tree.flatten(out_shape)
-        outs = compute_on_p.bind(*consts, *flat, jaxpr=closed, compute_type=f"gpu_stream:{stream}",
-                                 out_memory_spaces=(core.MemorySpace.Device,) * len(out_flat),
-                                 compiler_options_json=None)
-        return jax.tree.unflatten(out_tree, outs)
-
-    return call
-
-
 # algo.matmul_precision -> the jax matmul precision the networks are traced under.
 _PRECISIONS = {"default": None, "bfloat16": "BF16_BF16_F32"}
 
@@ -346,19 +320,9 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
                                         unroll=train.update_unroll)
         return learner, jax.tree.map(jnp.mean, metrics)
 
-    def learn_if_started(learner, replay, key, hp, do_update):
-        _, metric_shapes = jax.eval_shape(learn, learner, replay, key, hp)
-        skip = lambda learner: (learner, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), metric_shapes))
-        return jax.lax.cond(do_update, lambda l: learn(l, replay, key, hp), skip, learner)
-
     def iteration(state: TrainState, _):
         hp = state.hparams
         rng, k_act, k_random, k_reset, k_learn = jax.random.split(state.rng, 5)
-        do_update = state.env_steps + train.num_envs >= train.learning_starts
-        if train.overlap_updates:
-            # independent of the env step below (it reads the buffer before this iteration's insert),
-            # on a stream of its own so that the GPU runs the two at once
-            learner, metrics = _on_stream(learn_if_started, 1)(state.learner, state.replay, k_learn, hp, do_update)
         env_state = state.env_state
         explore = jax.random.uniform(k_random, (train.num_envs, env.action_size), minval=-1.0, maxval=1.0)
         action = jnp.where(
@@ -390,8 +354,10 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         fresh = jax.vmap(env.reset)(jax.random.split(k_reset, train.num_envs))
         env_state = where_copies(done, fresh, stepped)
 
-        if not train.overlap_updates:
-            learner, metrics = learn_if_started(state.learner, replay, k_learn, hp, do_update)
+        do_update = env_steps >= train.learning_starts
+        _, metric_shapes = jax.eval_shape(learn, state.learner, replay, k_learn, hp)
+        skip = lambda learner: (learner, jax.tree.map(lambda s: jnp.zeros(s.shape, s.dtype), metric_shapes))
+        learner, metrics = jax.lax.cond(do_update, lambda l: learn(l, replay, k_learn, hp), skip, state.learner)
 
         new_state = state.replace(
             learner=learner, env_state=env_state, episode_return=episode_return, episode_length=episode_length,
