@@ -467,6 +467,7 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
     import jax
     import jax.numpy as jnp
 
+    from cmsac_jax import interrupts
     from cmsac_jax.acting import rollout
 
     several = not isinstance(env.trajectory, str)
@@ -502,7 +503,9 @@ def evaluation_program(env, policy_fn: Callable, episodes: int, cells: list[tupl
     compiled = jax.jit(program)
 
     def run(params, seed: int = EVAL_SEED) -> list[dict]:
-        out, video = jax.device_get(compiled(params, jax.random.PRNGKey(seed)))  # to the host once
+        # compiled (the first time) and run in a thread, so that a stop does not wait for either
+        out, video = interrupts.wait_for(lambda: jax.device_get(compiled(params, jax.random.PRNGKey(seed))),
+                                         "evaluating")  # to the host once
         per_cell = [{k: np.asarray(v[c]) for k, v in out.items()} for c in range(n)]
         for i, c in enumerate(video_cells):
             per_cell[c]["_video"] = {k: v[:, i] for k, v in video.items()}
@@ -1017,11 +1020,11 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
 if __name__ == "__main__":
     code = main()
     if code in (130, 143):
-        # Ctrl-C (or SIGTERM). A Ctrl-C that lands while XLA compiles the evaluation program stops the compile
-        # mid-way, and Python's teardown afterwards crashed at times: a segfault (exit 139) in 2
-        # of 8 stops on a 2-core CPU through sys.exit, 0 of 8 this way
-        # (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh). Nothing is left to write or close here:
-        # the incomplete folder is removed and the message printed.
+        # Ctrl-C (or SIGTERM). A stop while the evaluation program compiles or runs leaves it running in
+        # its thread (interrupts.wait_for), which Python's exit would wait for; and Python's teardown
+        # after a compile cut short crashed at times: a segfault (exit 139) in 2 of 8 stops on a
+        # 2-core CPU through sys.exit, 0 of 8 this way (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh).
+        # Nothing is left to write or close here: the incomplete folder is removed and the message printed.
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)

@@ -76,6 +76,36 @@ def left_running(what: str) -> None:
     _left_running.append(what)
 
 
+def wait_for(fn, what: str):
+    """fn() in a thread of its own while the main thread waits a moment at a time, so that a
+    Ctrl-C or SIGTERM stops the wait at once rather than when fn returns (XLA compiling or running
+    a program holds no GIL and checks no flag). A stop leaves fn running (`left_running(what)`);
+    fn's own exception is raised here. Outside the main thread fn() runs as it is."""
+    if threading.current_thread() is not threading.main_thread():
+        return fn()
+    box = {}
+
+    def work():
+        try:
+            box["value"] = fn()
+        except BaseException as e:  # noqa: B036 (handed to the waiting thread)
+            box["error"] = e
+
+    worker = threading.Thread(target=work, name=what, daemon=True)
+    try:
+        worker.start()  # (a Ctrl-C can land in its wait for the thread to start)
+        while worker.is_alive():
+            worker.join(0.2)
+            raise_if_stopped()
+    except KeyboardInterrupt:
+        if worker.is_alive():
+            left_running(what)
+        raise
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
 def exit(status: int) -> None:
     """Ends the script with `status`. Where a stop left work running in threads (`left_running`),
     Python would wait for those threads at exit, as long as the work takes (a minute of compiling on

@@ -819,3 +819,57 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
     # with legends of many runs)
     for fig in (shared, own):
         assert min(ax.get_window_extent().height for ax in fig.axes) / fig.dpi > 2.4
+
+
+@pytest.mark.parametrize("stop_signal", ["SIGINT", "SIGTERM"])
+def test_a_stop_while_the_evaluation_program_compiles_or_runs_comes_at_once(monkeypatch, stop_signal):
+    """evaluate.py compiled and ran its evaluation program in the main thread: a SIGTERM there waited
+    for both to end (11.5 s on the smoke run on this CPU, docs/bench/cpu-2026-12-24-s46/), since
+    XLA holds no GIL and checks no flag. They run in a thread of their own now (`interrupts.wait_for`):
+    the stop comes within a wait's moment, and the work left running is noted for the exit."""
+    import signal
+    import threading
+    import time
+
+    from cmsac_jax import interrupts
+
+    monkeypatch.setattr(interrupts, "_requested", [])
+    monkeypatch.setattr(interrupts, "_left_running", [])
+    started, release = threading.Event(), threading.Event()
+
+    def program():  # as XLA compiling or running the program: blocks, holding no lock Python sees
+        started.set()
+        release.wait(30)
+        return "done"
+
+    outer = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal
+    interrupts.stop_on_sigterm()
+    sender = threading.Thread(target=lambda: started.wait(20) and os.kill(os.getpid(), getattr(signal, stop_signal)))
+    t = time.perf_counter()
+    sender.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            interrupts.wait_for(program, "evaluating")
+        assert time.perf_counter() - t < 15, "stopped while the program went on"
+        assert interrupts._left_running == ["evaluating"] and not release.is_set()
+    finally:
+        release.set()
+        sender.join()
+        for s, handler in outer.items():
+            signal.signal(s, handler)
+    assert interrupts.wait_for(lambda: 7, "evaluating") == 7, "no stop: the value comes back"
+    with pytest.raises(ZeroDivisionError):
+        interrupts.wait_for(lambda: 1 / 0, "evaluating")  # the program's own error is raised as it was
+
+
+def test_the_evaluation_program_compiles_and_runs_where_a_stop_does_not_wait_for_it(smoke_run, tmp_path,
+                                                                                    monkeypatch):
+    """evaluate.py's program goes through `interrupts.wait_for` (the test above), once a program."""
+    from cmsac_jax import interrupts
+
+    waited = []
+    monkeypatch.setattr(interrupts, "wait_for", lambda fn, what: waited.append(what) or fn())
+    assert evaluate.main(["--run", str(smoke_run[0]), "--trajectories", "ellipse", "--episodes", "2",
+                          "--disturbance", "", "--out", str(tmp_path / "o"), "--no-progress"]) == 0
+    assert waited == ["evaluating"]
