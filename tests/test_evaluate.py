@@ -824,7 +824,7 @@ def test_legends_hide_no_curve_and_no_other_legend(tmp_path, saved_figures):
 @pytest.mark.parametrize("stop_signal", ["SIGINT", "SIGTERM"])
 def test_a_stop_while_the_evaluation_program_compiles_or_runs_comes_at_once(monkeypatch, stop_signal):
     """evaluate.py compiled and ran its evaluation program in the main thread: a SIGTERM there waited
-    for both to end (11.5 s on the smoke run on this CPU, docs/bench/cpu-2026-12-24-s46/), since
+    for both to end (13.1 s on the smoke run on this CPU, docs/bench/cpu-2026-12-24-s46/), since
     XLA holds no GIL and checks no flag. They run in a thread of their own now (`interrupts.wait_for`):
     the stop comes within a wait's moment, and the work left running is noted for the exit."""
     import signal
