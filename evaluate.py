@@ -818,7 +818,7 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     from cmsac_jax import interrupts
 
-    interrupts.stop_on_sigterm()  # a SIGTERM stops at the next run, as Ctrl-C: the incomplete folder is removed
+    interrupts.stop_on_sigterm()  # a SIGTERM stops as Ctrl-C does (at its next check): the incomplete folder is removed
     from cmsac_jax import gpu_graphs
 
     gpu_graphs.enable()  # before jax starts its backend: XLA reads the flags then
