@@ -12,6 +12,9 @@ other thunk (a while loop's own event spans its body's, so only the body's are c
 
   python benchmarks/kernel_profile.py --part updates --config configs/paper_ellipse_cmsac.yaml \
       --out runs/bench/kernels_updates.json
+
+`--runs R` traces the part for R runs at once, vmapped as a sweep's program runs them (each run's
+carry a copy of one run's); the figures are then per update, or step, of all R runs together.
 """
 
 from __future__ import annotations
@@ -84,6 +87,8 @@ def main():
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--repeats", type=cli.positive, default=10, help="repeats of the part in the traced scan")
+    ap.add_argument("--runs", type=cli.positive, default=1,
+                    help="trace the part for this many runs at once, vmapped as in a sweep (default 1: no vmap)")
     ap.add_argument("--top", type=cli.positive, default=40, help="kernels printed, longest first (the JSON keeps all)")
     ap.add_argument("--out", default=None)
     args = ap.parse_args()
@@ -102,6 +107,10 @@ def main():
         body = lambda s: jax.vmap(env.step)(s, action)
         carry = state.env_state
 
+    if args.runs > 1:  # R copies of the carry, the body vmapped over them
+        carry = jax.tree.map(lambda x: jnp.broadcast_to(x, (args.runs, *jnp.shape(x))), carry)
+        body = jax.vmap(body)
+
     events = traced_events(scan_repeats(body, args.repeats), carry)
     per = args.repeats * (cfg.train.updates_per_step if args.part == "updates" else 1)
     by_op = collections.defaultdict(lambda: [0, 0.0])
@@ -111,7 +120,7 @@ def main():
     busy = sum(us for _, us in events)
     rows = [{"op": name, "launches": n / per, "us": us / per, "share": us / max(busy, 1e-9)}
             for name, (n, us) in sorted(by_op.items(), key=lambda kv: -kv[1][1])]
-    unit = "update" if args.part == "updates" else "step"
+    unit = ("update" if args.part == "updates" else "step") + (f" of {args.runs} runs" if args.runs > 1 else "")
     total = {"unit": unit, "launches": len(events) / per, "busy_us": busy / per, "ops": len(by_op)}
     print(f"{args.part}: {total['launches']:.1f} device events and {total['busy_us']:.1f} us busy per {unit}, "
           f"{len(by_op)} distinct ops")
