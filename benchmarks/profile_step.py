@@ -20,8 +20,9 @@ one program saves or costs.
       --out runs/bench/profile_step.json
 
 `--runs R` times every part for R runs at once, vmapped as a sweep's program runs them (each run's
-carry is a copy of one run's; the iteration row is `vmap(chunk)` of R runs with their own seeds):
-set it beside `--runs 1` in one call to see which parts a sweep's scaling loses in.
+carry is a copy of one run's, and the buffer the updates sample is one, shared; the iteration row is
+`vmap(chunk)` of R runs with their own seeds and buffers): set it beside `--runs 1` in one call to see
+which parts a sweep's scaling loses in.
 """
 
 from __future__ import annotations

@@ -88,7 +88,7 @@ def wait_for(fn, what: str):
     def work():
         try:
             box["value"] = fn()
-        except BaseException as e:  # noqa: B036 (handed to the waiting thread)
+        except BaseException as e:  # whatever fn raises is raised in the waiting thread
             box["error"] = e
 
     worker = threading.Thread(target=work, name=what, daemon=True)
