@@ -158,6 +158,7 @@ def _curve(name: str, group: list[list[dict]], x_of, y_of, said: set,
 
 
 TITLE_WIDTH = 95  # characters of the suptitle that the 10-inch figure holds on one line
+J_LIFT = r"$J_{\mathrm{lift}}$"  # the lift phase's constraint estimate, as mathtext in the figure
 
 
 def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
@@ -181,7 +182,7 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
         constrained = all(any("threshold/phase0" in r for r in rows) for rows in group)
         if not constrained:  # MSAC: its one critic set estimates no phase's return, so no J_lift (as train.py's figure)
             panels = panels[:2]
-            axes[2].plot([], [], color=color, label=f"{label}: no J_lift (no constraint phases)")
+            axes[2].plot([], [], color=color, label=f"{label}: no {J_LIFT} (no constraint phases)")
         for ax, rows, xk, yk, what in panels:
             x, y = _curve(name, rows, lambda r: r[xk], lambda r: r[yk], said, what)
             ax.plot(x, y.mean(axis=0), marker="o" if len(x) == 1 else None, color=color, label=label)
@@ -190,8 +191,8 @@ def plot(runs: dict[str, list[list[dict]]], path: str, title: str) -> None:
         if constrained:
             threshold = group[0][-1].get("threshold/phase0", threshold)
     if threshold is not None:
-        axes[2].axhline(threshold, color="k", ls="--", lw=1, label="d (r0 threshold)")
-    for ax, t in zip(axes, ["eval lift reward (normalized)", "eval target reward (normalized)", "J_lift estimate"]):
+        axes[2].axhline(threshold, color="k", ls="--", lw=1, label="$d$ (the lift phase's threshold)")
+    for ax, t in zip(axes, ["eval lift reward (normalized)", "eval target reward (normalized)", f"{J_LIFT} estimate"]):
         ax.set_title(t)
         ax.set_xlabel("env steps")
         ax.xaxis.set_major_formatter(EngFormatter(sep=""))  # 250k, 22.5M, for a smoke run as for a paper one

@@ -187,7 +187,7 @@ def test_compare_runs_curves_keep_the_steps_every_run_has(tmp_path, capsys, monk
     compare_runs.plot({"msac": [msac], **runs}, str(tmp_path / "curves.png"), "t")
     lift, _, j = saved[2].axes[:3]
     assert [len(line.get_xdata()) for line in j.lines if line.get_label().startswith("msac")] == [0]
-    assert "msac: no J_lift (no constraint phases)" in [t.get_text() for t in j.get_legend().get_texts()]
+    assert "msac: no $J_{\\mathrm{lift}}$ (no constraint phases)" in [t.get_text() for t in j.get_legend().get_texts()]
     assert j.lines[0].get_color() == lift.lines[0].get_color() and lift.lines[1].get_color() == j.lines[1].get_color()
 
 
