@@ -1020,11 +1020,11 @@ def _evaluate_into(out, runs, trajectories, mags, episodes, video, progress, swe
 if __name__ == "__main__":
     code = main()
     if code in (130, 143):
-        # Ctrl-C (or SIGTERM). A stop while the evaluation program compiles or runs leaves it running in
-        # its thread (interrupts.wait_for), which Python's exit would wait for; and Python's teardown
-        # after a compile cut short crashed at times: a segfault (exit 139) in 2 of 8 stops on a
-        # 2-core CPU through sys.exit, 0 of 8 this way (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh).
-        # Nothing is left to write or close here: the incomplete folder is removed and the message printed.
+        # Ctrl-C (or SIGTERM). A stop while the evaluation program compiles or runs leaves XLA at work in
+        # its thread (interrupts.wait_for), and Python's teardown beside a compile cut short or still
+        # going crashed at times: a segfault (exit 139) in 2 of 8 stops on a 2-core CPU through
+        # sys.exit, 0 of 8 this way (docs/bench/cpu-2026-12-21-s35/eval_ctrl_c.sh). Nothing is left to
+        # write or close here: the incomplete folder is removed and the message printed.
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(code)

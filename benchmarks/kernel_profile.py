@@ -14,7 +14,8 @@ other thunk (a while loop's own event spans its body's, so only the body's are c
       --out runs/bench/kernels_updates.json
 
 `--runs R` traces the part for R runs at once, vmapped as a sweep's program runs them (each run's
-carry a copy of one run's); the figures are then per update, or step, of all R runs together.
+carry a copy of one run's; the updates of every run sample one shared buffer, where a sweep's runs
+each gather from their own); the figures are then per update, or step, of all R runs together.
 """
 
 from __future__ import annotations

@@ -97,11 +97,11 @@ def main():
         done = st.obs[:, 0] > 1e9  # data-dependent, never true
         return where_copies(done, fresh, st), key
 
-    def act(c):
-        obs, key = c
+    def act(c):  # the params in the carry: with --runs, each run acts with its own
+        obs, key, params = c
         key, sub = jax.random.split(key)
-        a = trainer.policy(state.learner.actor_params, obs, sub)
-        return obs + 1e-9 * jnp.sum(a), key
+        a = trainer.policy(params, obs, sub)
+        return obs + 1e-9 * jnp.sum(a), key, params
 
     def replay_insert(c):
         rep, x = c
@@ -129,19 +129,19 @@ def main():
         "ik": (ik, es.pipeline_state.arm_qpos, "num_envs copies"),
         "env_step": (env_step, es, "physics + IK + rewards/terms/obs"),
         "reset": (reset, (es, key), "num_envs resets + select"),
-        "act": (act, (es.obs, key), "num_envs actions"),
+        "act": (act, (es.obs, key, state.learner.actor_params), "num_envs actions"),
         "replay_insert": (replay_insert, (state.replay, jnp.zeros(())), "num_envs rows"),
         "estimate_J": (estimate, (state.learner, key), "once"),
         "updates": (updates, (state.learner, key), "G updates"),
     }
     assert tuple(parts) == PARTS, "PARTS names every part, in order"
     runs = args.runs
-    if runs > 1:  # R copies of each part's carry, the body vmapped over them
-        copies = lambda tree: jax.tree.map(lambda x: jnp.broadcast_to(x, (runs, *jnp.shape(x))), tree)
-        parts = {name: (jax.vmap(body), copies(carry), what) for name, (body, carry, what) in parts.items()}
+    copies = lambda tree: jax.tree.map(lambda x: jnp.broadcast_to(x, (runs, *jnp.shape(x))), tree)
     rows = []
     for name in wanted:
         body, carry, what = parts[name]
+        if runs > 1:  # R copies of the part's carry (made for this part alone), the body vmapped over them
+            body, carry = jax.vmap(body), copies(carry)
         ms = 1e3 * timed_scan(body, carry, k)
         rows.append({"part": name, "what": what, "ms_per_iteration": ms})
         print(f"{name:14s} {ms:9.3f} ms", flush=True)
@@ -150,6 +150,8 @@ def main():
     if runs > 1:
         del parts, state, replay, es
         state = jax.jit(jax.vmap(trainer.init, in_axes=(0, None)))(jax.random.split(jax.random.PRNGKey(0), runs), hp)
+        # full buffers, as the one run's row has
+        state = state.replace(replay=state.replay.replace(size=jnp.full((runs,), cfg.train.buffer_capacity, jnp.int32)))
         compiled = jax.jit(jax.vmap(trainer.chunk), donate_argnums=0).lower(state).compile()
     else:
         compiled = trainer.run_chunk.lower(state).compile()

@@ -83,22 +83,24 @@ def wait_for(fn, what: str):
     fn's own exception is raised here. Outside the main thread fn() runs as it is."""
     if threading.current_thread() is not threading.main_thread():
         return fn()
-    box = {}
+    box, done = {}, threading.Event()
 
     def work():
         try:
             box["value"] = fn()
         except BaseException as e:  # whatever fn raises is raised in the waiting thread
             box["error"] = e
+        finally:
+            done.set()
 
-    worker = threading.Thread(target=work, name=what, daemon=True)
+    # An Event, not Thread.join and is_alive: a Ctrl-C that interrupts join can mark the thread as
+    # stopped while it runs on (CPython issue 90882, bpo-46726), so the stop would not be noted.
     try:
-        worker.start()  # (a Ctrl-C can land in its wait for the thread to start)
-        while worker.is_alive():
-            worker.join(0.2)
+        threading.Thread(target=work, name=what, daemon=True).start()
+        while not done.wait(0.2):
             raise_if_stopped()
     except KeyboardInterrupt:
-        if worker.is_alive():
+        if not done.is_set():
             left_running(what)
         raise
     if "error" in box:

@@ -858,6 +858,7 @@ def test_a_stop_while_the_evaluation_program_compiles_or_runs_comes_at_once(monk
         sender.join()
         for s, handler in outer.items():
             signal.signal(s, handler)
+    interrupts._requested.clear()  # the stop above is over
     assert interrupts.wait_for(lambda: 7, "evaluating") == 7, "no stop: the value comes back"
     with pytest.raises(ZeroDivisionError):
         interrupts.wait_for(lambda: 1 / 0, "evaluating")  # the program's own error is raised as it was
