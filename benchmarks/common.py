@@ -69,6 +69,14 @@ def update_setup(path: str, sets: list[str], batch: int, updates_per_step: int):
     return cfg, env, trainer, hp, state, full_replay(state.replay)
 
 
+def run_copies(tree, runs: int):
+    """`runs` copies of every leaf of `tree` on a new leading axis: one run's carry for a part
+    vmapped over R runs, as a sweep's program runs them (--runs of profile_step.py, kernel_profile.py)."""
+    import jax.numpy as jnp
+
+    return jax.tree.map(lambda x: jnp.broadcast_to(x, (runs, *jnp.shape(x))), tree)
+
+
 def scan_repeats(body, repeats: int):
     """jit of `repeats` applications of `body` (carry -> carry) inside one `lax.scan`."""
     return jax.jit(lambda c: jax.lax.scan(lambda c, _: (body(c), None), c, None, length=repeats)[0])

@@ -30,7 +30,7 @@ import jax
 import jax.numpy as jnp
 
 import cli
-from common import report, scan_repeats, trainer_for
+from common import report, run_copies, scan_repeats, trainer_for
 
 
 def device_events(trace_dir: str):
@@ -109,8 +109,7 @@ def main():
         carry = state.env_state
 
     if args.runs > 1:  # R copies of the carry, the body vmapped over them
-        carry = jax.tree.map(lambda x: jnp.broadcast_to(x, (args.runs, *jnp.shape(x))), carry)
-        body = jax.vmap(body)
+        body, carry = jax.vmap(body), run_copies(carry, args.runs)
 
     events = traced_events(scan_repeats(body, args.repeats), carry)
     per = args.repeats * (cfg.train.updates_per_step if args.part == "updates" else 1)

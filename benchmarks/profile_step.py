@@ -33,7 +33,7 @@ import jax
 import jax.numpy as jnp
 
 import cli
-from common import report, scan_repeats, trainer_for
+from common import report, run_copies, scan_repeats, trainer_for
 
 
 def timed_scan(body, carry, iterations: int) -> float:
@@ -136,12 +136,11 @@ def main():
     }
     assert tuple(parts) == PARTS, "PARTS names every part, in order"
     runs = args.runs
-    copies = lambda tree: jax.tree.map(lambda x: jnp.broadcast_to(x, (runs, *jnp.shape(x))), tree)
     rows = []
     for name in wanted:
         body, carry, what = parts[name]
         if runs > 1:  # R copies of the part's carry (made for this part alone), the body vmapped over them
-            body, carry = jax.vmap(body), copies(carry)
+            body, carry = jax.vmap(body), run_copies(carry, runs)
         ms = 1e3 * timed_scan(body, carry, k)
         rows.append({"part": name, "what": what, "ms_per_iteration": ms})
         print(f"{name:14s} {ms:9.3f} ms", flush=True)

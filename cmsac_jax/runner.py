@@ -22,7 +22,7 @@ import re
 import signal
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor, wait
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any, Callable, Mapping, Sequence
 
 import jax
@@ -222,20 +222,14 @@ def compile_programs(programs: Mapping[str, tuple[Any, tuple]]) -> tuple[dict, f
     ShapeDtypeStructs), all at once: XLA compiles outside the GIL, so the evaluation program and
     `init` compile while the training chunk does. Returns ({name: compiled}, wall seconds)."""
     t = time.perf_counter()
-    pool, futures = ThreadPoolExecutor(max_workers=len(programs)), {}
-    try:
-        for name, (f, a) in programs.items():
-            futures[name] = pool.submit(lambda f=f, a=a: f.lower(*a).compile())
-        # waits a moment at a time: a Ctrl-C or SIGTERM stops the wait, not only the compile's end
-        while wait(futures.values(), timeout=0.2).not_done:
-            raise_if_stopped()
-        compiled = {name: future.result() for name, future in futures.items()}
-    except KeyboardInterrupt:
-        pool.shutdown(wait=False, cancel_futures=True)
-        if len(futures) < len(programs) or not all(future.done() for future in futures.values()):
-            interrupts.left_running("compiling")  # (a submit cut short may have started its thread)
-        raise
-    pool.shutdown()
+
+    def compile_all() -> dict:
+        with ThreadPoolExecutor(max_workers=len(programs)) as pool:
+            futures = {name: pool.submit(lambda f=f, a=a: f.lower(*a).compile()) for name, (f, a) in programs.items()}
+            return {name: future.result() for name, future in futures.items()}
+
+    # a Ctrl-C or SIGTERM stops the wait, not only the compile's end (which it leaves running)
+    compiled = interrupts.wait_for(compile_all, "compiling")
     return compiled, time.perf_counter() - t
 
 
