@@ -12,6 +12,7 @@ train.py can meet them, each in a fresh process (XLA keeps compiled programs in 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import subprocess
@@ -25,8 +26,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 MODES = ("sequential", "concurrent", "cold", "warm")
 
 
-def measure(config: str, sets: list[str], mode: str, cache: str | None) -> dict:
-    """In this process: build the runner's three programs and compile them the `mode` way."""
+def measure(config: str, sets: list[str], mode: str, cache: str | None, eval_programs: str) -> dict:
+    """In this process: build the runner's programs and compile them the `mode` way. eval_programs
+    "parts": the evaluation's parts as programs of their own, as the runner compiles them; "one":
+    the evaluation as one program (`trainer.evaluate`, what the runner compiled before session 47)."""
     import jax
 
     if cache:
@@ -36,17 +39,20 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None) -> dict:
     from common import load_config, make_env
     from cmsac_jax import parallel
     from cmsac_jax.runner import compile_programs, loop_programs
-    from cmsac_jax.training import Hyperparams, make_trainer
+    from cmsac_jax.training import Hyperparams
+    from train import trainer_factory
 
     t0 = time.perf_counter()
     cfg = load_config(config, sets)
-    trainer = make_trainer(cfg, make_env(cfg))
+    trainer = trainer_factory(cfg)(cfg, make_env(cfg))  # with train.eval_trajectories, as train.py builds it
+    if eval_programs == "one":
+        trainer = dataclasses.replace(trainer, eval_parts=(trainer.evaluate,))
     init_args = (jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo))
     abstract, _, init, chunk, evaluate = parallel.compile_loop(parallel.make_mesh(cfg.train), trainer, False,
                                                                init_args)
     programs = loop_programs(abstract, init, chunk, evaluate, init_args, jax.random.PRNGKey(1))
     setup_s = time.perf_counter() - t0
-    row = {"mode": mode, "setup_s": setup_s, **{f"{name}_s": None for name in programs}}
+    row = {"mode": mode, "eval_programs": eval_programs, "setup_s": setup_s, **{f"{name}_s": None for name in programs}}
     if mode == "sequential":
         for name, program in programs.items():
             row[f"{name}_s"] = compile_programs({name: program})[1]
@@ -61,12 +67,15 @@ def main():
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--modes", default=",".join(MODES), help="comma-separated subset of the modes above")
+    ap.add_argument("--eval-programs", choices=("parts", "one"), default="parts",
+                    help="parts (default): the evaluation's parts (the training path's, and train.eval_trajectories') as "
+                         "programs of their own, as train.py compiles them; one: as one program")
     ap.add_argument("--out", default=None)
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)  # "mode:cache" (internal)
     args = ap.parse_args()
     if args.child:
         mode, cache = args.child.split(":", 1)
-        print(json.dumps(measure(args.config, args.set, mode, cache or None)))
+        print(json.dumps(measure(args.config, args.set, mode, cache or None, args.eval_programs)))
         return
     from common import report
 
@@ -79,13 +88,13 @@ def main():
         for mode in modes:
             sets = [a for s in args.set for a in ("--set", s)]
             cmd = [sys.executable, os.path.join(HERE, "compile_time.py"), "--config", args.config, *sets,
-                   "--child", f"{mode}:{cache if mode in ('cold', 'warm') else ''}"]
+                   "--eval-programs", args.eval_programs, "--child", f"{mode}:{cache if mode in ('cold', 'warm') else ''}"]
             proc = subprocess.run(cmd, capture_output=True, text=True)
             if proc.returncode != 0:
                 sys.exit(f"{mode} failed:\n{proc.stderr[-3000:]}")
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
             print(f"{mode:>11s}: {rows[-1]['total_s']:.1f} s", flush=True)
-    report(f"compiling chunk + evaluate + init ({args.config})", rows, args.out)
+    report(f"compiling chunk + evaluate + init ({args.config}, evaluation parts: {args.eval_programs})", rows, args.out)
 
 
 if __name__ == "__main__":

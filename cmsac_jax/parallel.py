@@ -107,21 +107,25 @@ def repeat_runs(tree: Any, num_runs: int) -> Any:
 
 
 def compile_loop(mesh: Mesh, trainer: Any, batched: bool, init_args: tuple) -> tuple:
-    """The trainer's `init`, `run_chunk` (state donated) and `evaluate`, vmapped over a leading
-    run axis for a sweep (`batched`), jitted for the mesh's layout.
+    """The trainer's `init`, `run_chunk` (state donated) and its evaluation's parts
+    (`trainer.eval_parts`), vmapped over a leading run axis for a sweep (`batched`), jitted for the
+    mesh's layout.
 
     init_args: what `init` takes (a key and Hyperparams; stacked along the run axis in a sweep).
-    Returns (abstract state, state shardings, init, run_chunk, evaluate).
+    Returns (abstract state, state shardings, init, run_chunk, evaluate), evaluate a tuple of
+    programs, one per part, each (state, key) -> its share of the evaluation's numbers.
     """
-    fns = (trainer.init, trainer.chunk, trainer.evaluate)
-    init, chunk, evaluate = [jax.vmap(f) for f in fns] if batched else fns
+    wrap = jax.vmap if batched else (lambda f: f)
+    init, chunk = wrap(trainer.init), wrap(trainer.chunk)
     abstract = jax.eval_shape(init, *init_args)
     shardings = state_shardings(mesh, abstract, batched)
     run = per_run(mesh, batched)
+    evaluate = tuple(jax.jit(wrap(part), in_shardings=(shardings, run), out_shardings=run)
+                     for part in trainer.eval_parts)
     return (
         abstract,
         shardings,
         jax.jit(init, out_shardings=shardings),
         jax.jit(chunk, in_shardings=(shardings,), out_shardings=(shardings, run), donate_argnums=0),
-        jax.jit(evaluate, in_shardings=(shardings, run), out_shardings=run),
+        evaluate,
     )

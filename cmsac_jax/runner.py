@@ -207,11 +207,16 @@ class _Progress:
             self._bar.close()
 
 
-def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Any, init_args: tuple | None,
+EVAL_PROGRAMS = ("evaluate", "evaluate_variants")  # the names of `compile_loop`'s evaluation parts
+
+
+def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Sequence[Any], init_args: tuple | None,
                   eval_key: Any) -> dict:
     """The programs the chunk loop calls, as {name: (jitted function, arguments to compile it
-    for)} (`compile_loop`'s functions); init_args None leaves init out (a restored state)."""
-    programs = {"chunk": (run_chunk, (abstract,)), "evaluate": (evaluate, (abstract, eval_key))}
+    for)} (`compile_loop`'s functions; each part of the evaluation a program of its own, so that
+    they compile side by side); init_args None leaves init out (a restored state)."""
+    programs = {"chunk": (run_chunk, (abstract,))}
+    programs.update({name: (part, (abstract, eval_key)) for name, part in zip(EVAL_PROGRAMS[:len(evaluate)], evaluate, strict=True)})
     if init_args is not None:
         programs["init"] = (init, init_args)
     return programs
@@ -394,7 +399,8 @@ def train_runs(
     bests = [BestActor(r.out, resumed_from) for r in runs] if base_cfg.train.keep_best else []
     checkpointers = list({id(c): c for c in [root_ckpt, *run_ckpts, *(b.ckpt for b in bests)]}.values())
     def run_eval(state, env_steps: int) -> list[dict]:
-        ev = jax.device_get(evaluate(state, eval_keys(env_steps)))
+        key = eval_keys(env_steps)
+        ev = {k: v for part in jax.device_get([e(state, key) for e in evaluate]) for k, v in part.items()}
         # the training env's eval/... and each evaluation variant's eval/<variant>/...
         prefixes = {"eval/"} | {k[:k.rindex("/") + 1] for k in ev if k.startswith("eval/") and k.count("/") == 2}
         renames = {p + new[len("eval/"):]: p + old[len("eval/"):] for new, old in aliases.items() for p in prefixes}
@@ -415,7 +421,8 @@ def train_runs(
     try:  # a stop here (a Ctrl-C, or a SIGTERM during the compile) closes the checkpointers, as the loop's does
         with compile_cache.counting() as cache:
             compiled, compile_s = compile_programs(programs)
-        run_chunk, evaluate, init = compiled["chunk"], compiled["evaluate"], compiled.get("init")
+        run_chunk, init = compiled["chunk"], compiled.get("init")
+        evaluate = [compiled[name] for name in EVAL_PROGRAMS if name in compiled]
         print(cache.message("the training and evaluation programs", compile_s, len(programs)), file=sys.stderr)
         if state is None:
             state = init(*init_args)

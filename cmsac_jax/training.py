@@ -70,6 +70,10 @@ class Trainer:
     chunk: Callable[[TrainState], tuple[TrainState, dict]]
     run_chunk: Callable[[TrainState], tuple[TrainState, dict]]
     evaluate: Callable[[TrainState, jax.Array], dict]
+    # evaluate's parts, un-jitted, each (state, key) -> its share of evaluate's dict: the training
+    # env's rollout, then (with eval_variants) the variants' rollout. The runner compiles them as
+    # programs of their own, which compile side by side; evaluate is them merged, as one program.
+    eval_parts: tuple[Callable[[TrainState, jax.Array], dict], ...]
     policy: Callable[..., jax.Array]
     actor_params: Callable[[TrainState], Params]  # the part of the state evaluation needs
     # (learner, replay, key, hp) -> (learner, metrics): one iteration's G updates (benchmarks)
@@ -390,30 +394,46 @@ def make_trainer(cfg: Config, env: Env, eval_variants: Optional[tuple[Env, tuple
         out[f"{prefix}episode_length"] = jnp.mean(result.length[copies].astype(jnp.float32))
         return out
 
-    def evaluate(state: TrainState, key: jax.Array) -> dict:
-        """eval_episodes episodes from fresh resets, deterministic policy, T = episode_length;
-        with eval_variants, the same episodes of every variant in one rollout."""
+    def eval_keys(key: jax.Array) -> tuple[jax.Array, jax.Array]:
+        """The evaluation's reset keys (one per episode) and its rollout key: every part uses the same."""
         k_reset, k_rollout = jax.random.split(key)
-        keys = jax.random.split(k_reset, train.eval_episodes)
+        return jax.random.split(k_reset, train.eval_episodes), k_rollout
+
+    def eval_act(state: TrainState):
         actor_params = state.learner.actor_params
-        act = lambda obs, _: policy(actor_params, obs)
-        result = rollout(env, act, jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
-        out = eval_means(result, slice(None), "eval/")
-        if eval_variants is not None:
-            venv, names = eval_variants
-            e = train.eval_episodes
-            family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
-            reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
-            result = rollout(venv, act, reset_states, env.episode_length, k_rollout)
-            for i, name in enumerate(names):
-                out.update(eval_means(result, slice(i * e, (i + 1) * e), f"eval/{name}/"))
+        return lambda obs, _: policy(actor_params, obs)
+
+    def evaluate_env(state: TrainState, key: jax.Array) -> dict:
+        """eval_episodes episodes from fresh resets, deterministic policy, T = episode_length."""
+        keys, k_rollout = eval_keys(key)
+        result = rollout(env, eval_act(state), jax.vmap(env.reset)(keys), env.episode_length, k_rollout)
+        return eval_means(result, slice(None), "eval/")
+
+    def evaluate_variants(state: TrainState, key: jax.Array) -> dict:
+        """The same episodes (the same reset keys) of every variant, in one rollout of venv."""
+        venv, names = eval_variants
+        keys, k_rollout = eval_keys(key)
+        e = train.eval_episodes
+        family = jnp.repeat(jnp.arange(len(names), dtype=jnp.int32), e)
+        reset_states = jax.vmap(venv.reset)(jnp.concatenate([keys] * len(names)), family)
+        result = rollout(venv, eval_act(state), reset_states, env.episode_length, k_rollout)
+        out = {}
+        for i, name in enumerate(names):
+            out.update(eval_means(result, slice(i * e, (i + 1) * e), f"eval/{name}/"))
         return out
+
+    eval_parts = (evaluate_env,) if eval_variants is None else (evaluate_env, evaluate_variants)
+
+    def evaluate(state: TrainState, key: jax.Array) -> dict:
+        """Every part of the evaluation in one program: the training env's, then the variants'."""
+        return {k: v for part in eval_parts for k, v in part(state, key).items()}
 
     return Trainer(
         init=jax.jit(init),
         chunk=chunk,
         run_chunk=jax.jit(chunk, donate_argnums=0),
         evaluate=jax.jit(evaluate),
+        eval_parts=eval_parts,
         policy=policy,
         actor_params=lambda state: state.learner.actor_params,
         learn=learn,

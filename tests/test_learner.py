@@ -7,7 +7,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from cmsac_jax import Hyperparams, make_trainer, rollout
+from cmsac_jax import Hyperparams, make_trainer, parallel, rollout
 from cmsac_jax.config import AlgoConfig, Config, ConfigError, TrainConfig
 from cmsac_jax.training import check_backend
 from cmsac_jax.toy import ToyLiftTilt
@@ -146,6 +146,13 @@ def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
         np.testing.assert_allclose(out[k.replace("eval/", "eval/low/")], low_own[k], rtol=1e-5, err_msg=k)
         np.testing.assert_allclose(out[k.replace("eval/", "eval/same/")], own[k], rtol=1e-5, err_msg=k)
     assert float(out["eval/low/return_phase0"]) != pytest.approx(float(out["eval/return_phase0"]), rel=1e-3)
+    # the runner compiles the two parts as programs of their own (compile_loop; they compile side
+    # by side): the training env's numbers, then the variants', each as evaluate gives them
+    _, _, _, _, parts = parallel.compile_loop(parallel.make_mesh(CFG.train), both, False, (jax.random.PRNGKey(0), hp))
+    first, second = [p(state, key) for p in parts]
+    assert set(first) == set(own) and set(second) == set(out) - set(own)
+    for k, v in {**first, **second}.items():
+        np.testing.assert_allclose(v, out[k], rtol=1e-6, err_msg=k)
     with pytest.raises(ValueError, match="episode_length"):
         make_trainer(CFG, ENV, eval_variants=(_ToyLiftTargets((0.8,), episode_length=8), ("short",)))
 
