@@ -28,8 +28,9 @@ MODES = ("sequential", "concurrent", "cold", "warm")
 
 def measure(config: str, sets: list[str], mode: str, cache: str | None, eval_programs: str) -> dict:
     """In this process: build the runner's programs and compile them the `mode` way. eval_programs
-    "parts": the evaluation's parts as programs of their own, as the runner compiles them; "one":
-    the evaluation as one program (`trainer.evaluate`, what the runner compiled before session 47)."""
+    "parts": the evaluation's parts as programs of their own (the runner's way on a GPU since
+    session 47); "one": the evaluation as one program (`trainer.evaluate`, the runner's way on a
+    CPU); "auto": the runner's way on this machine."""
     import jax
 
     if cache:
@@ -38,9 +39,12 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None, eval_pro
         jax.config.update("jax_enable_compilation_cache", False)
     from common import load_config, make_env
     from cmsac_jax import parallel
-    from cmsac_jax.runner import compile_programs, loop_programs
+    from cmsac_jax.runner import compile_programs, eval_parts_apart, loop_programs
     from cmsac_jax.training import Hyperparams
     from train import trainer_factory
+
+    if eval_programs == "auto":
+        eval_programs = "parts" if eval_parts_apart() else "one"
 
     t0 = time.perf_counter()
     cfg = load_config(config, sets)
@@ -67,9 +71,10 @@ def main():
     ap.add_argument("--config", default="configs/paper_ellipse_cmsac.yaml")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--modes", default=",".join(MODES), help="comma-separated subset of the modes above")
-    ap.add_argument("--eval-programs", choices=("parts", "one"), default="parts",
-                    help="parts (default): the evaluation's parts (the training path's, and train.eval_trajectories') as "
-                         "programs of their own, as train.py compiles them; one: as one program")
+    ap.add_argument("--eval-programs", choices=("parts", "one", "auto"), default="auto",
+                    help="parts: the evaluation's parts (the training path's, and train.eval_trajectories') as programs of "
+                         "their own; one: as one program; auto: as train.py compiles them on this machine (parts on a GPU, "
+                         "one on a CPU: cmsac_jax.runner.eval_parts_apart)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)  # "mode:cache" (internal)
     args = ap.parse_args()
@@ -94,7 +99,8 @@ def main():
                 sys.exit(f"{mode} failed:\n{proc.stderr[-3000:]}")
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
             print(f"{mode:>11s}: {rows[-1]['total_s']:.1f} s", flush=True)
-    report(f"compiling chunk + evaluate + init ({args.config}, evaluation parts: {args.eval_programs})", rows, args.out)
+    how = sorted({{"one": "one program", "parts": "its parts apart"}[row["eval_programs"]] for row in rows})
+    report(f"compiling chunk + evaluate + init ({args.config}; the evaluation as {', '.join(how)})", rows, args.out)
 
 
 if __name__ == "__main__":

@@ -210,6 +210,16 @@ class _Progress:
 EVAL_PROGRAMS = ("evaluate", "evaluate_variants")  # the names of `compile_loop`'s evaluation parts
 
 
+def eval_parts_apart() -> bool:
+    """Whether the runner compiles the evaluation's parts (the training path's rollout, and
+    train.eval_trajectories') as programs of their own, side by side, rather than as one program.
+    On a GPU machine they compile sooner apart: a paper run's programs with the square and the
+    triangle from an empty cache in 42.7 s, against 45.7 s with one evaluation program (an H100,
+    session 47, docs/performance.md). XLA:CPU already spreads one program's compile over the cores,
+    and there the parts apart took 1.18-1.46x as long (the 2-core CPU)."""
+    return jax.default_backend() == "gpu"
+
+
 def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Sequence[Any], init_args: tuple | None,
                   eval_key: Any) -> dict:
     """The programs the chunk loop calls, as {name: (jitted function, arguments to compile it
@@ -335,6 +345,8 @@ def train_runs(
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
+    if not eval_parts_apart():
+        trainer = dataclasses.replace(trainer, eval_parts=(trainer.evaluate,))
     abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args)
 
     keep = base_cfg.train.keep_checkpoints

@@ -157,6 +157,30 @@ def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
         make_trainer(CFG, ENV, eval_variants=(_ToyLiftTargets((0.8,), episode_length=8), ("short",)))
 
 
+def test_runner_logs_evaluate_s_numbers_with_the_parts_compiled_apart(tmp_path, monkeypatch):
+    """On a GPU the runner compiles the evaluation's parts as programs of their own
+    (`runner.eval_parts_apart`); the evaluation it logs is still evaluate's, as one program, on the
+    state it evaluated, training path and variant alike."""
+    from cmsac_jax import runner
+
+    monkeypatch.setattr(runner, "eval_parts_apart", lambda: True)
+    compiled, compile_programs = [], runner.compile_programs
+    monkeypatch.setattr(runner, "compile_programs", lambda programs: (compiled.append(sorted(programs)),
+                                                                      compile_programs(programs))[1])
+    variants = _ToyLiftTargets((0.3,), episode_length=16, terminate_below=-0.5)
+    make = lambda c, e: make_trainer(c, e, eval_variants=(variants, ("low",)))
+    cfg = dataclasses.replace(CFG, train=dataclasses.replace(CFG.train, total_env_steps=80, eval_every=80, seed=3))
+    result = runner.train_run(cfg, ENV, str(tmp_path / "run"), make, Hyperparams.from_config, progress=False,
+                              plot=False)
+    assert compiled == [["chunk", "evaluate", "evaluate_variants", "init"]]
+    last = result.rows[-1]
+    assert last["env_steps"] == last["eval/env_steps"] == 80
+    want = make(cfg, ENV).evaluate(result.state, jax.random.fold_in(jax.random.split(jax.random.PRNGKey(3))[1], 80))
+    assert "eval/low/return_phase0" in want
+    for k, v in want.items():
+        assert last[k] == pytest.approx(float(v), rel=1e-6), k
+
+
 def test_rollout_counts_steps_after_termination_as_zero():
     env = ENV
     reset = jax.vmap(env.reset)(jax.random.split(jax.random.PRNGKey(0), 3))
