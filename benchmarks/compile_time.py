@@ -72,9 +72,9 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--modes", default=",".join(MODES), help="comma-separated subset of the modes above")
     ap.add_argument("--eval-programs", choices=("parts", "one", "auto"), default="auto",
-                    help="parts: the evaluation's parts (the training path's, and train.eval_trajectories') as programs of "
-                         "their own; one: as one program; auto: as train.py compiles them on this machine (parts on a GPU, "
-                         "one on a CPU: cmsac_jax.runner.eval_parts_apart)")
+                    help="parts: the evaluation's parts (the training path's, and train.eval_trajectories') "
+                         "as programs of their own; one: as one program; auto: as train.py compiles them on "
+                         "this machine (parts on a GPU, one on a CPU: cmsac_jax.runner.eval_parts_apart)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--child", default=None, help=argparse.SUPPRESS)  # "mode:cache" (internal)
     args = ap.parse_args()
@@ -93,14 +93,16 @@ def main():
         for mode in modes:
             sets = [a for s in args.set for a in ("--set", s)]
             cmd = [sys.executable, os.path.join(HERE, "compile_time.py"), "--config", args.config, *sets,
-                   "--eval-programs", args.eval_programs, "--child", f"{mode}:{cache if mode in ('cold', 'warm') else ''}"]
+                   "--eval-programs", args.eval_programs,
+                   "--child", f"{mode}:{cache if mode in ('cold', 'warm') else ''}"]
             proc = subprocess.run(cmd, capture_output=True, text=True)
             if proc.returncode != 0:
                 sys.exit(f"{mode} failed:\n{proc.stderr[-3000:]}")
             rows.append(json.loads(proc.stdout.strip().splitlines()[-1]))
             print(f"{mode:>11s}: {rows[-1]['total_s']:.1f} s", flush=True)
     how = sorted({{"one": "one program", "parts": "its parts apart"}[row["eval_programs"]] for row in rows})
-    report(f"compiling chunk + evaluate + init ({args.config}; the evaluation as {', '.join(how)})", rows, args.out)
+    report(f"compiling chunk + evaluate + init ({args.config}; the evaluation as {', '.join(how)})", rows,
+           args.out)
 
 
 if __name__ == "__main__":

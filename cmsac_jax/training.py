@@ -71,8 +71,8 @@ class Trainer:
     run_chunk: Callable[[TrainState], tuple[TrainState, dict]]
     evaluate: Callable[[TrainState, jax.Array], dict]
     # evaluate's parts, un-jitted, each (state, key) -> its share of evaluate's dict: the training
-    # env's rollout, then (with eval_variants) the variants' rollout. The runner compiles them as
-    # programs of their own, which compile side by side; evaluate is them merged, as one program.
+    # env's rollout, then (with eval_variants) the variants' rollout. On a GPU the runner compiles
+    # them as programs of their own, side by side; evaluate is them merged, as one program.
     eval_parts: tuple[Callable[[TrainState, jax.Array], dict], ...]
     policy: Callable[..., jax.Array]
     actor_params: Callable[[TrainState], Params]  # the part of the state evaluation needs
