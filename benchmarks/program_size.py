@@ -169,6 +169,9 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--variant", action="append", default=None, type=variant,
                     help="NAME or NAME:key=value,key=value; repeatable (none given: one variant, default, at the config)")
+    ap.add_argument("--runs", type=cli.positive, default=1,
+                    help="R runs' updates vmapped as a sweep's program runs them, each with its own learner, "
+                         "buffer, key and hyperparameters (default 1: one run, not vmapped)")
     ap.add_argument("--out", default=None)
     ap.add_argument("--hlo-dir", default=None,
                     help="also write each variant's optimized HLO there, as NAME.hlo.txt.gz")
@@ -182,7 +185,7 @@ def main():
     args = ap.parse_args()
     # imported here, not at the top: `common` sets the GPU graphs' XLA_FLAGS, which a module that
     # only counts HLO (as the tests import it) must leave alone
-    from common import load_config, make_env, report
+    from common import load_config, make_env, report, run_copies
 
     if args.from_hlo and args.gpu_target:
         raise SystemExit("--from-hlo counts a saved HLO and compiles nothing: drop --gpu-target")
@@ -217,8 +220,13 @@ def main():
         state = trainer.init(jax.random.PRNGKey(0), hp)
         # The buffer is an argument, not a constant: XLA would fold the gathers from a constant
         # (all-zero) buffer and merge passes that only look alike because their inputs are zeros.
-        learn = jax.jit(lambda learner, replay, key: trainer.learn(learner, replay, key, hp)[0])
-        inputs = (state.learner, state.replay, jax.random.PRNGKey(1))
+        one = lambda learner, replay, key, hp: trainer.learn(learner, replay, key, hp)[0]
+        if args.runs == 1:
+            learn, inputs = jax.jit(one), (state.learner, state.replay, jax.random.PRNGKey(1), hp)
+        else:
+            learn = jax.jit(jax.vmap(one))
+            keys = jax.random.split(jax.random.PRNGKey(1), args.runs)
+            inputs = (*run_copies((state.learner, state.replay), args.runs), keys, run_copies(hp, args.runs))
         if target is not None:  # abstract inputs placed on the target's one device
             sharding = jax.sharding.SingleDeviceSharding(target)
             inputs = jax.tree.map(lambda x: jax.ShapeDtypeStruct(x.shape, x.dtype, sharding=sharding), inputs)
@@ -229,8 +237,10 @@ def main():
                 f.write(hlo)
         counts = count_ops(hlo)
         counts.pop("scan_chain", None)
-        rows.append({"variant": name, "sets": " ".join(sets) or "-", **counts})
+        rows.append({"variant": name, "sets": " ".join(sets) or "-", "runs": args.runs, **counts})
     title = "ops in the compiled program of one iteration's G = 4 updates"
+    if args.runs > 1:
+        title += f", {args.runs} runs vmapped"
     if target is not None:
         title += f" (compiled here for a {target.device_kind} it does not have, without autotuning)"
     report(title, rows, args.out)
