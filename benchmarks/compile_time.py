@@ -55,6 +55,8 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None, eval_pro
     abstract, _, init, chunk, evaluate = parallel.compile_loop(parallel.make_mesh(cfg.train), trainer, False,
                                                                init_args)
     programs = loop_programs(abstract, init, chunk, evaluate, init_args, jax.random.PRNGKey(1))
+    if len(evaluate) == 1:  # no train.eval_trajectories: one evaluation program either way
+        eval_programs = "one"
     setup_s = time.perf_counter() - t0
     row = {"mode": mode, "eval_programs": eval_programs, "setup_s": setup_s, **{f"{name}_s": None for name in programs}}
     if mode == "sequential":

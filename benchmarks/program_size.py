@@ -220,11 +220,11 @@ def main():
         state = trainer.init(jax.random.PRNGKey(0), hp)
         # The buffer is an argument, not a constant: XLA would fold the gathers from a constant
         # (all-zero) buffer and merge passes that only look alike because their inputs are zeros.
-        one = lambda learner, replay, key, hp: trainer.learn(learner, replay, key, hp)[0]
-        if args.runs == 1:
-            learn, inputs = jax.jit(one), (state.learner, state.replay, jax.random.PRNGKey(1), hp)
-        else:
-            learn = jax.jit(jax.vmap(one))
+        if args.runs == 1:  # the hyperparameters folded in as constants, as before --runs
+            learn = jax.jit(lambda learner, replay, key: trainer.learn(learner, replay, key, hp)[0])
+            inputs = (state.learner, state.replay, jax.random.PRNGKey(1))
+        else:  # each run's own hyperparameters, as a sweep's program has them
+            learn = jax.jit(jax.vmap(lambda learner, replay, key, hp: trainer.learn(learner, replay, key, hp)[0]))
             keys = jax.random.split(jax.random.PRNGKey(1), args.runs)
             inputs = (*run_copies((state.learner, state.replay), args.runs), keys, run_copies(hp, args.runs))
         if target is not None:  # abstract inputs placed on the target's one device

@@ -226,8 +226,10 @@ def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Sequence[A
     for)} (`compile_loop`'s functions; each part of the evaluation a program of its own, named as
     in EVAL_PROGRAMS); init_args None leaves init out (a restored state)."""
     programs = {"chunk": (run_chunk, (abstract,))}
-    names = EVAL_PROGRAMS[:len(evaluate)]
-    programs.update({name: (part, (abstract, eval_key)) for name, part in zip(names, evaluate, strict=True)})
+    if len(evaluate) > len(EVAL_PROGRAMS):
+        raise ValueError(f"{len(evaluate)} evaluation programs; the runner names {len(EVAL_PROGRAMS)} "
+                         f"({', '.join(EVAL_PROGRAMS)}): add a name to EVAL_PROGRAMS for each new part")
+    programs.update({name: (part, (abstract, eval_key)) for name, part in zip(EVAL_PROGRAMS, evaluate)})
     if init_args is not None:
         programs["init"] = (init, init_args)
     return programs

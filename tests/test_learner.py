@@ -159,9 +159,11 @@ def test_eval_variants_report_each_variants_own_evaluation(trainer, hp):
 
 def test_runner_logs_evaluate_s_numbers_with_the_parts_compiled_apart(tmp_path, monkeypatch):
     """On a GPU the runner compiles the evaluation's parts as programs of their own
-    (`runner.eval_parts_apart`); the evaluation it logs is still evaluate's, as one program, on the
-    state it evaluated, training path and variant alike."""
-    from cmsac_jax import runner
+    (`runner.eval_parts_apart`). In a sweep (its runs vmapped, each part a vmapped program) every
+    run's logged evaluation is still evaluate's, as one program, on that run's state and key,
+    training path and variant alike."""
+    from cmsac_jax import config as config_lib, runner
+    from cmsac_jax.sweep import train_sweep
 
     monkeypatch.setattr(runner, "eval_parts_apart", lambda: True)
     compiled, compile_programs = [], runner.compile_programs
@@ -169,16 +171,25 @@ def test_runner_logs_evaluate_s_numbers_with_the_parts_compiled_apart(tmp_path, 
                                                                       compile_programs(programs))[1])
     variants = _ToyLiftTargets((0.3,), episode_length=16, terminate_below=-0.5)
     make = lambda c, e: make_trainer(c, e, eval_variants=(variants, ("low",)))
-    cfg = dataclasses.replace(CFG, train=dataclasses.replace(CFG.train, total_env_steps=80, eval_every=80, seed=3))
-    result = runner.train_run(cfg, ENV, str(tmp_path / "run"), make, Hyperparams.from_config, progress=False,
-                              plot=False)
+    cfg = config_lib.load(None, [
+        "algo.hidden_sizes=[16,16]", "algo.batch_size=32", "algo.num_init_states=8", "train.num_envs=4",
+        "train.learning_starts=32", "train.buffer_capacity=256", "train.chunk_iterations=20",
+        "train.updates_per_step=2", "train.eval_episodes=4", "train.total_env_steps=80", "train.eval_every=80",
+        "sweep.seed=[3,4]"])
+    result = train_sweep(cfg, ENV, str(tmp_path / "sweep"), make, Hyperparams.from_config, progress=False,
+                         plot=False)
     assert compiled == [["chunk", "evaluate", "evaluate_variants", "init"]]
-    last = result.rows[-1]
-    assert last["env_steps"] == last["eval/env_steps"] == 80
-    want = make(cfg, ENV).evaluate(result.state, jax.random.fold_in(jax.random.split(jax.random.PRNGKey(3))[1], 80))
-    assert "eval/low/return_phase0" in want
-    for k, v in want.items():
-        assert last[k] == pytest.approx(float(v), rel=1e-6), k
+    evaluate = make(cfg, ENV).evaluate
+    lasts = [r.rows[-1] for r in result.runs]
+    assert lasts[0]["eval/low/return_phase0"] != lasts[1]["eval/low/return_phase0"]  # each run's own numbers
+    for i, seed in enumerate((3, 4)):
+        last = result.runs[i].rows[-1]
+        assert last["env_steps"] == last["eval/env_steps"] == 80
+        state = jax.tree.map(lambda x: x[i], result.state)
+        want = evaluate(state, jax.random.fold_in(jax.random.split(jax.random.PRNGKey(seed))[1], 80))
+        assert "eval/low/return_phase0" in want
+        for k, v in want.items():
+            assert last[k] == pytest.approx(float(v), rel=1e-6), (seed, k)
 
 
 def test_rollout_counts_steps_after_termination_as_zero():
