@@ -215,13 +215,13 @@ def eval_parts_apart() -> bool:
     train.eval_trajectories') as programs of their own, side by side, rather than as one program.
     On a GPU machine they compile sooner apart: a paper run's programs with the square and the
     triangle from an empty cache in 42.7 s, against 45.7 s with one evaluation program (an H100,
-    session 47, docs/performance.md). On a 2-core CPU the parts apart took 1.18-1.46x as long to
+    one row each, session 47, docs/performance.md). On a 2-core CPU the parts apart took 1.18-1.46x as long to
     compile beside the chunk as one program did."""
     return jax.default_backend() == "gpu"
 
 
-def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Sequence[Any], init_args: tuple | None,
-                  eval_key: Any) -> dict:
+def loop_programs(abstract: Any, init: Any, run_chunk: Any, evaluate: Sequence[Any],
+                  init_args: tuple | None, eval_key: Any) -> dict:
     """The programs the chunk loop calls, as {name: (jitted function, arguments to compile it
     for)} (`compile_loop`'s functions; each part of the evaluation a program of its own, named as
     in EVAL_PROGRAMS); init_args None leaves init out (a restored state)."""
