@@ -12,7 +12,6 @@ train.py can meet them, each in a fresh process (XLA keeps compiled programs in 
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import os
 import subprocess
@@ -43,20 +42,15 @@ def measure(config: str, sets: list[str], mode: str, cache: str | None, eval_pro
     from cmsac_jax.training import Hyperparams
     from train import trainer_factory
 
-    if eval_programs == "auto":
-        eval_programs = "parts" if eval_parts_apart() else "one"
-
+    apart = eval_parts_apart() if eval_programs == "auto" else eval_programs == "parts"
     t0 = time.perf_counter()
     cfg = load_config(config, sets)
     trainer = trainer_factory(cfg)(cfg, make_env(cfg))  # with train.eval_trajectories, as train.py builds it
-    if eval_programs == "one":
-        trainer = dataclasses.replace(trainer, eval_parts=(trainer.evaluate,))
     init_args = (jax.random.PRNGKey(0), Hyperparams.from_config(cfg.algo))
     abstract, _, init, chunk, evaluate = parallel.compile_loop(parallel.make_mesh(cfg.train), trainer, False,
-                                                               init_args)
+                                                               init_args, eval_apart=apart)
     programs = loop_programs(abstract, init, chunk, evaluate, init_args, jax.random.PRNGKey(1))
-    if len(evaluate) == 1:  # no train.eval_trajectories: one evaluation program either way
-        eval_programs = "one"
+    eval_programs = "parts" if len(evaluate) > 1 else "one"  # no train.eval_trajectories: one either way
     setup_s = time.perf_counter() - t0
     row = {"mode": mode, "eval_programs": eval_programs, "setup_s": setup_s, **{f"{name}_s": None for name in programs}}
     if mode == "sequential":

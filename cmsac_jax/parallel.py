@@ -106,14 +106,15 @@ def repeat_runs(tree: Any, num_runs: int) -> Any:
     return jax.tree.map(lambda x: np.stack([np.asarray(x)] * num_runs), tree)
 
 
-def compile_loop(mesh: Mesh, trainer: Any, batched: bool, init_args: tuple) -> tuple:
-    """The trainer's `init`, `run_chunk` (state donated) and its evaluation's parts
-    (`trainer.eval_parts`), vmapped over a leading run axis for a sweep (`batched`), jitted for the
-    mesh's layout.
+def compile_loop(mesh: Mesh, trainer: Any, batched: bool, init_args: tuple, eval_apart: bool = True) -> tuple:
+    """The trainer's `init`, `run_chunk` (state donated) and its evaluation, vmapped over a leading
+    run axis for a sweep (`batched`), jitted for the mesh's layout.
 
     init_args: what `init` takes (a key and Hyperparams; stacked along the run axis in a sweep).
+    eval_apart: the evaluation's parts (`trainer.eval_parts`) as programs of their own; False: the
+    whole evaluation (`trainer.evaluate`) as one program.
     Returns (abstract state, state shardings, init, run_chunk, evaluate), evaluate a tuple of
-    programs, one per part, each (state, key) -> its share of the evaluation's numbers.
+    programs, each (state, key) -> its share of the evaluation's numbers.
     """
     wrap = jax.vmap if batched else (lambda f: f)
     init, chunk = wrap(trainer.init), wrap(trainer.chunk)
@@ -121,7 +122,7 @@ def compile_loop(mesh: Mesh, trainer: Any, batched: bool, init_args: tuple) -> t
     shardings = state_shardings(mesh, abstract, batched)
     run = per_run(mesh, batched)
     evaluate = tuple(jax.jit(wrap(part), in_shardings=(shardings, run), out_shardings=run)
-                     for part in trainer.eval_parts)
+                     for part in (trainer.eval_parts if eval_apart else (trainer.evaluate,)))
     return (
         abstract,
         shardings,

@@ -215,8 +215,8 @@ def eval_parts_apart() -> bool:
     train.eval_trajectories') as programs of their own, side by side, rather than as one program.
     On a GPU machine they compile sooner apart: a paper run's programs with the square and the
     triangle from an empty cache in 42.7 s, against 45.7 s with one evaluation program (an H100,
-    one row each, session 47, docs/performance.md). On a 2-core CPU the parts apart took 1.18-1.46x as long to
-    compile beside the chunk as one program did."""
+    one row each, session 47, docs/performance.md). On a 2-core CPU the parts apart took 1.18-1.46x
+    as long to compile beside the chunk as one program did."""
     return jax.default_backend() == "gpu"
 
 
@@ -348,9 +348,8 @@ def train_runs(
         unstack = lambda tree, i: tree
         eval_keys = lambda steps: jax.random.fold_in(eval_roots[0], steps)
 
-    if not eval_parts_apart():
-        trainer = dataclasses.replace(trainer, eval_parts=(trainer.evaluate,))
-    abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args)
+    abstract, shardings, init, run_chunk, evaluate = parallel.compile_loop(mesh, trainer, batched, init_args,
+                                                                           eval_apart=eval_parts_apart())
 
     keep = base_cfg.train.keep_checkpoints
     # a new run's checkpoints/ comes after its config.yaml: a kill in between would leave a folder
