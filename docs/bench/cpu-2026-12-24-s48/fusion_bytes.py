@@ -1,0 +1,71 @@
+"""Bytes each kernel of the update scan's loop body moves, from an optimized HLO (program_size.py --hlo-dir).
+
+For every fusion and custom call in the computation with the most of them (the update scan's body), the bytes
+of its output and of its operands, and what its metadata names it after; printed largest first, with the sums
+for products (gemm fusions and cuBLAS calls) and for the rest. Operand bytes count whole operands, so a kernel
+that reads a slice of one (a gather, a dynamic slice) is overstated. No timing: to set beside a kernel profile.
+
+  python docs/bench/cpu-2026-12-24-s48/fusion_bytes.py /tmp/hlo48/r16/default.hlo.txt.gz [--top 40]
+"""
+
+import argparse
+import collections
+import gzip
+import re
+
+SIZES = {"f32": 4, "s32": 4, "u32": 4, "pred": 1, "bf16": 2, "f16": 2, "s8": 1, "u8": 1, "f64": 8, "s64": 8,
+         "u64": 8}
+SHAPE = re.compile(r"\b(f32|s32|u32|pred|bf16|f16|s8|u8|f64|s64|u64)\[([0-9,]*)\]")
+INSTR = re.compile(r"^\s*(?:ROOT )?%([\w.\-]+) = (.*?) (fusion|custom-call|[\w\-]+)\((.*?)\)(?:, |$)")
+
+
+def nbytes(shape_text):
+    total = 0
+    for dtype, dims in SHAPE.findall(shape_text):
+        n = 1
+        for d in filter(None, dims.split(",")):
+            n *= int(d)
+        total += n * SIZES[dtype]
+    return total
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("hlo")
+    p.add_argument("--top", type=int, default=40)
+    a = p.parse_args()
+    opener = gzip.open if a.hlo.endswith(".gz") else open
+    shapes, comps, comp = {}, collections.defaultdict(list), None
+    with opener(a.hlo, "rt") as f:
+        for line in f:
+            if line.startswith(("%", "ENTRY")) and line.rstrip().endswith("{"):
+                comp = line.split()[1 if line.startswith("ENTRY") else 0].lstrip("%")
+                continue
+            m = INSTR.match(line)
+            if not m:
+                continue
+            name, shape, op, args = m.groups()
+            shapes[name] = shape
+            if op in ("fusion", "custom-call"):
+                operands = re.findall(r"%([\w.\-]+)", args)
+                meta = re.search(r'op_name="([^"]*)"', line)
+                where = meta.group(1).split("closed_call/")[-1] if meta else ""
+                comps[comp].append((name, shape, operands, where, "__cublas" in line or "gemm" in name))
+    body = max(comps, key=lambda c: len(comps[c]))
+    rows = []
+    for name, shape, operands, where, gemm in comps[body]:
+        out = nbytes(shape)
+        inp = sum(nbytes(shapes.get(o, "")) for o in operands)
+        rows.append((out + inp, out, inp, name, gemm, where))
+    rows.sort(reverse=True)
+    print(f"{body}: {len(rows)} kernels")
+    print(f"{'MB moved':>9} {'out MB':>8} {'in MB':>8}  kernel  (named after)")
+    for tot, out, inp, name, gemm, where in rows[:a.top]:
+        print(f"{tot / 1e6:9.1f} {out / 1e6:8.1f} {inp / 1e6:8.1f}  {name}{' [product]' if gemm else ''}  ({where[:70]})")
+    g = sum(r[0] for r in rows if r[4])
+    o = sum(r[0] for r in rows if not r[4])
+    print(f"products: {g / 1e6:.1f} MB; other kernels: {o / 1e6:.1f} MB; all: {(g + o) / 1e6:.1f} MB per loop body")
+
+
+if __name__ == "__main__":
+    main()
