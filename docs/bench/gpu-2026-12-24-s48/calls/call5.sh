@@ -13,3 +13,6 @@ for row in ${ROWS:-merger_1 nomerger_1 merger_2 nomerger_2}; do
   XLA_FLAGS="$flags" timeout ${TS:-150} python3 benchmarks/sweep_scaling.py --config configs/paper_ellipse_cmsac.yaml \
     --runs 1,16 --chunks 5 $sizes --out $OUT/sweep_$row.json 2>&1 | grep -v "import warp\|mujoco_warp" | tail -3
 done 2>&1 | tee $OUT/call5.log
+# then whether the merger changes the numbers: the 16 runs' chunk, merger on and off, from one state
+[ "${EQUAL:-1}" = 1 ] && timeout ${TE:-150} python3 docs/bench/gpu-2026-12-24-s48/calls/merger_equal.py --runs 16 --chunks 2 \
+  $sizes --out $OUT/merger_equal.json 2>&1 | grep -v "import warp\|mujoco_warp" | tail -3 | tee -a $OUT/call5.log
