@@ -3,9 +3,13 @@
 For every fusion and custom call in the computation with the most of them (the update scan's body), the bytes
 of its output and of its operands, and what its metadata names it after; printed largest first, with the sums
 for products (gemm fusions and cuBLAS calls) and for the rest. Operand bytes count whole operands, so a kernel
-that reads a slice of one (a gather, a dynamic slice) is overstated. No timing: to set beside a kernel profile.
+that reads a slice of one (a gather, a dynamic slice) is overstated. No timing of its own: `--profile` sets
+beside each kernel the microseconds a kernel of the same name took in a kernel_profile.py JSON (a GPU's, whose
+program is kernel_profile's and not this one, so a name's match is a guess that the sizes say whether to trust),
+and the bandwidth that implies.
 
-  python docs/bench/cpu-2026-12-24-s48/fusion_bytes.py /tmp/hlo48/r16/default.hlo.txt.gz [--top 40]
+  python docs/bench/cpu-2026-12-24-s48/fusion_bytes.py /tmp/hlo48/r16/default.hlo.txt.gz [--top 40] \
+      [--profile docs/bench/gpu-2026-12-24-s48/call4/kernels_off_runs16.json]
 """
 
 import argparse
@@ -33,7 +37,14 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("hlo")
     p.add_argument("--top", type=int, default=40)
+    p.add_argument("--profile", default=None, help="a kernel_profile.py JSON whose kernels' times to set beside")
     a = p.parse_args()
+    timed = {}
+    if a.profile:
+        import json
+
+        with open(a.profile) as f:
+            timed = {r["op"]: r["us"] for r in json.load(f)["all_ops"]}
     opener = gzip.open if a.hlo.endswith(".gz") else open
     shapes, comps, comp = {}, collections.defaultdict(list), None
     with opener(a.hlo, "rt") as f:
@@ -59,9 +70,11 @@ def main():
         rows.append((out + inp, out, inp, name, gemm, where))
     rows.sort(reverse=True)
     print(f"{body}: {len(rows)} kernels")
-    print(f"{'MB moved':>9} {'out MB':>8} {'in MB':>8}  kernel  (named after)")
+    print(f"{'MB moved':>9} {'out MB':>8} {'in MB':>8} {'us':>7} {'TB/s':>5}  kernel  (named after)")
     for tot, out, inp, name, gemm, where in rows[:a.top]:
-        print(f"{tot / 1e6:9.1f} {out / 1e6:8.1f} {inp / 1e6:8.1f}  {name}{' [product]' if gemm else ''}  ({where[:70]})")
+        us = timed.get(name.replace(".", "_"))
+        t = f"{us:7.1f} {tot / us / 1e6:5.2f}" if us else f"{'':7} {'':5}"
+        print(f"{tot / 1e6:9.1f} {out / 1e6:8.1f} {inp / 1e6:8.1f} {t}  {name}{' [product]' if gemm else ''}  ({where[:70]})")
     g = sum(r[0] for r in rows if r[4])
     o = sum(r[0] for r in rows if not r[4])
     print(f"products: {g / 1e6:.1f} MB; other kernels: {o / 1e6:.1f} MB; all: {(g + o) / 1e6:.1f} MB per loop body")

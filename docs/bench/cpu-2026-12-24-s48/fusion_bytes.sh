@@ -1,6 +1,8 @@
 # The bytes each kernel of the update scan's body moves, for 1 run and 16 runs vmapped, with XLA's dot merger on
 # (the default) and off, compiled on this CPU for an H100 it does not have (program_size.py --gpu-target; needs
 # jax's CUDA plugin: pip install --target /tmp/cudaplug --no-deps jax-cuda12-plugin==0.10.2 jax-cuda12-pjrt==0.10.2).
+# With the merger on, each kernel is set beside the H100's kernel of the same name (session 48's call 4, XLA's
+# defaults: the concurrent graphs hide the kernels from the profiler), where one has it.
 # bash docs/bench/cpu-2026-12-24-s48/fusion_bytes.sh > docs/bench/cpu-2026-12-24-s48/fusion_bytes.txt
 d=$(mktemp -d)
 for r in 16 1; do
@@ -9,7 +11,8 @@ for r in 16 1; do
     echo "== runs $r, $m (XLA_FLAGS=$flags)"
     XLA_FLAGS="$flags" PYTHONPATH=/tmp/cudaplug python3 benchmarks/program_size.py --config configs/paper_ellipse_cmsac.yaml \
       --gpu-target benchmarks/h100_target.txtpb --runs $r --hlo-dir $d/r$r$m 2>&1 | grep -v warp | tail -2
-    python3 docs/bench/cpu-2026-12-24-s48/fusion_bytes.py $d/r$r$m/default.hlo.txt.gz --top ${TOP:-30}
+    prof=""; [ $m = merger ] && prof="--profile docs/bench/gpu-2026-12-24-s48/call4/kernels_off_runs$r.json"
+    python3 docs/bench/cpu-2026-12-24-s48/fusion_bytes.py $d/r$r$m/default.hlo.txt.gz --top ${TOP:-30} $prof
   done
 done
 rm -rf $d
