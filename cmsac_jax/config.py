@@ -77,7 +77,10 @@ class AlgoConfig:
     # "shared": the critics that see one input read one copy of it, and the actor step gathers
     # each agent's selected-phase critics (the fewest operations: faster on a CPU with the paper's
     # networks). docs/performance.md, session 12.
-    critic_inputs: Literal["shared", "per_critic"] = "per_critic"
+    # "per_critic_selected": per_critic's inputs, and the actor step gathers each agent's
+    # selected-phase critics as shared's does (the fewest bytes moved of the three, as XLA
+    # compiles the update for an H100; untimed on a GPU: docs/performance.md, session 48).
+    critic_inputs: Literal["shared", "per_critic", "per_critic_selected"] = "per_critic"
 
 
 @dataclass(frozen=True)

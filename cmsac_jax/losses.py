@@ -114,7 +114,7 @@ def actor_loss(
         q_all = nets.per_agent_q_values(critic_params, batch.obs, joint)  # (A, P, 2, B)
         chosen = (jnp.arange(nets.num_phases)[None, :] == phase[:, None])[:, :, None]  # (A, P, 1)
         min_q = jnp.sum(jnp.where(chosen, jnp.min(q_all, axis=2), 0.0), axis=1)  # (A, B)
-    else:
+    else:  # "shared" and "per_critic_selected": the selected phase's critics alone
         agents = jnp.arange(nets.num_agents)
         selected = jax.tree.map(lambda x: x[agents, phase], critic_params)  # leaves (A, 2, ...)
         min_q = jnp.min(nets.per_agent_twin_q(selected, batch.obs, joint), axis=1)  # (A, B)

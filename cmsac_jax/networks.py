@@ -75,8 +75,9 @@ class Networks:
     # "xla": flax layers that XLA compiles; "pallas": each stacked pass as one Pallas kernel
     # (`fused_mlp`, for the GPU; the same numbers up to float rounding)
     kernel: str = "xla"
-    # "shared": critics that see one input read one copy; "per_critic": each its own copy
-    # (`_stacked_q`; config key algo.critic_inputs)
+    # "shared": critics that see one input read one copy; "per_critic" and "per_critic_selected":
+    # each its own copy (`_stacked_q`; the two differ in the actor loss's critic pass,
+    # `losses.actor_loss`; config key algo.critic_inputs)
     critic_inputs: str = "per_critic"
 
     def __post_init__(self):  # a list of sizes works too: the jitted inits hash this description
@@ -136,14 +137,14 @@ class Networks:
         `(stack[:stack_ndim - shared_ndim]..., ..., joint)`: the critics of the last `shared_ndim`
         stack axes see the same input -> `(stack..., ...)`.
 
-        With `critic_inputs` "per_critic" the input is broadcast to every critic even where they
+        With `critic_inputs` "per_critic" (or "per_critic_selected") the input is broadcast to every critic even where they
         share it: each layer is then one batched product whose bias and relu XLA fuses into it,
         and the first layer's weight gradient comes out in the parameters' layout. A shared input
         makes XLA write the first layer as one product over all those critics' columns, then
         transpose its output for the bias and relu, and the weight gradient back (three more
         kernels in a row in every update, `benchmarks/program_size.py --gpu-target`)."""
         stack = jax.tree.leaves(critic_params)[0].shape[:stack_ndim]
-        if self.critic_inputs == "per_critic":
+        if self.critic_inputs != "shared":
             own = inputs.reshape(inputs.shape[: stack_ndim - shared_ndim] + (1,) * shared_ndim + inputs.shape[stack_ndim - shared_ndim:])
             inputs, shared_ndim = jnp.broadcast_to(own, stack + own.shape[stack_ndim:]), 0
         one = lambda params, x: self.critic.apply(params, x)[..., 0]

@@ -129,7 +129,7 @@ def test_actor_loss_uses_selected_phase_min_twin(batch):
     np.testing.assert_allclose(loss, expected, rtol=1e-5)
 
 
-@pytest.mark.parametrize("critic_inputs", ["shared", "per_critic"])
+@pytest.mark.parametrize("critic_inputs", ["shared", "per_critic", "per_critic_selected"])
 def test_actor_loss_ignores_the_critics_of_phases_not_selected(batch, critic_inputs):
     nets = dataclasses.replace(NETS, critic_inputs=critic_inputs)
     actor, critic = NETS.init_actor(jax.random.PRNGKey(3)), NETS.init_critic(jax.random.PRNGKey(4))
@@ -151,9 +151,10 @@ def test_actor_loss_ignores_the_critics_of_phases_not_selected(batch, critic_inp
 
 
 @pytest.mark.parametrize("agents, phases", [(3, 3), (2, 1)])  # generic in both; one phase is MSAC's
-def test_both_critic_input_forms_give_the_same_losses_and_gradients(agents, phases):
+def test_every_critic_input_form_gives_the_same_losses_and_gradients(agents, phases):
     kw = dict(num_agents=agents, num_phases=phases, agent_obs_size=O, agent_action_size=2, hidden_sizes=(8, 4))
-    shared, per_critic = (Networks(**kw, critic_inputs=form) for form in ("shared", "per_critic"))
+    shared, per_critic, selected = (Networks(**kw, critic_inputs=form)
+                                    for form in ("shared", "per_critic", "per_critic_selected"))
     actor, critic = shared.init_actor(jax.random.PRNGKey(3)), shared.init_critic(jax.random.PRNGKey(4))
     k = jax.random.split(jax.random.PRNGKey(7), 5)
     batch = Transition(
@@ -174,10 +175,11 @@ def test_both_critic_input_forms_give_the_same_losses_and_gradients(agents, phas
     ]:
         loss_grad = jax.jit(jax.value_and_grad(loss, has_aux=True), static_argnums=1)  # arg 1: the networks
         (l1, _), g1 = loss_grad(*args(shared))
-        (l2, _), g2 = loss_grad(*args(per_critic))
-        np.testing.assert_allclose(l2, l1, rtol=1e-5)
-        for a, b in zip(jax.tree.leaves(g1), jax.tree.leaves(g2)):
-            np.testing.assert_allclose(b, a, rtol=1e-4, atol=1e-6)
+        for form in (per_critic, selected):
+            (l2, _), g2 = loss_grad(*args(form))
+            np.testing.assert_allclose(l2, l1, rtol=1e-5, err_msg=form.critic_inputs)
+            for a, b in zip(jax.tree.leaves(g1), jax.tree.leaves(g2)):
+                np.testing.assert_allclose(b, a, rtol=1e-4, atol=1e-6, err_msg=form.critic_inputs)
 
 
 def _critic_reading_action_of(agent_of):

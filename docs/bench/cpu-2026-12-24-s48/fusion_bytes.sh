@@ -1,6 +1,6 @@
 # The bytes each kernel of the update scan's body moves, for 16 runs vmapped and 1 run, with the critics' passes
-# written both ways (algo.critic_inputs per_critic, the default, and shared; the same numbers up to float
-# rounding) and XLA's dot merger on (the default) and off, compiled on this CPU for an H100 it does not have
+# written three ways (algo.critic_inputs per_critic, the default, shared and per_critic_selected; the same numbers
+# up to float rounding) and XLA's dot merger on (the default) and off, compiled on this CPU for an H100 it does not have
 # (program_size.py --gpu-target; needs jax's CUDA plugin:
 #   pip install --target /tmp/cudaplug --no-deps jax-cuda12-plugin==0.10.2 jax-cuda12-pjrt==0.10.2).
 # At the defaults each kernel is set beside the H100's kernel of the same name (session 48's call 4, XLA's
@@ -8,7 +8,7 @@
 # bash docs/bench/cpu-2026-12-24-s48/fusion_bytes.sh > docs/bench/cpu-2026-12-24-s48/fusion_bytes.txt
 d=$(mktemp -d)
 for r in 16 1; do
-  for c in per_critic shared; do
+  for c in per_critic shared per_critic_selected; do
     for m in merger nomerger; do
       flags=""; [ $m = nomerger ] && flags=--xla_gpu_dot_merger_threshold_mb=0
       echo "== runs $r, algo.critic_inputs=$c, $m (XLA_FLAGS=$flags)"
