@@ -137,8 +137,8 @@ class Networks:
         `(stack[:stack_ndim - shared_ndim]..., ..., joint)`: the critics of the last `shared_ndim`
         stack axes see the same input -> `(stack..., ...)`.
 
-        With `critic_inputs` "per_critic" (or "per_critic_selected") the input is broadcast to every critic even where they
-        share it: each layer is then one batched product whose bias and relu XLA fuses into it,
+        With `critic_inputs` "per_critic" (or "per_critic_selected") the input is broadcast to
+        every critic even where they share it: each layer is then one batched product whose bias and relu XLA fuses into it,
         and the first layer's weight gradient comes out in the parameters' layout. A shared input
         makes XLA write the first layer as one product over all those critics' columns, then
         transpose its output for the bias and relu, and the weight gradient back (three more
