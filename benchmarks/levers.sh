@@ -15,8 +15,9 @@
 # "together" (the four flags, bfloat16 and the previous critics at once; not yet run), "bytes"
 # (session 48: the programs that move fewer bytes for the same numbers, XLA's dot merger off and
 # algo.critic_inputs=per_critic_selected, alone and together; not yet run) and "tiling" (the
-# exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
-# CMSAC_GPU_GRAPHS=off or names one of their flags in XLA_FLAGS.
+# exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300). Every row
+# runs under the default graphs unless it says CMSAC_GPU_GRAPHS=off or names one of their flags
+# in XLA_FLAGS.
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
