@@ -140,10 +140,10 @@ class Networks:
         With `critic_inputs` "per_critic" (or "per_critic_selected") the input is broadcast to
         every critic even where they share it: each layer is then one batched product whose bias
         and relu XLA fuses into it, and the first layer's weight gradient comes out in the
-        parameters' layout. A shared input
-        makes XLA write the first layer as one product over all those critics' columns, then
-        transpose its output for the bias and relu, and the weight gradient back (three more
-        kernels in a row in every update, `benchmarks/program_size.py --gpu-target`)."""
+        parameters' layout. A shared input makes XLA write the first layer as one product over
+        all those critics' columns, then transpose its output for the bias and relu, and the
+        weight gradient back (three more kernels in a row in every update,
+        `benchmarks/program_size.py --gpu-target`)."""
         stack = jax.tree.leaves(critic_params)[0].shape[:stack_ndim]
         if self.critic_inputs != "shared":
             own = inputs.reshape(inputs.shape[: stack_ndim - shared_ndim] + (1,) * shared_ndim + inputs.shape[stack_ndim - shared_ndim:])
