@@ -42,7 +42,7 @@ def main():
     diffs, same = [], True
     for x, y in zip(jax.tree.leaves(results["merger"]), jax.tree.leaves(results["nomerger"])):
         x, y = np.asarray(x), np.asarray(y)
-        same &= bool(np.array_equal(x, y))
+        same &= bool(np.array_equal(x, y, equal_nan=bool(jnp.issubdtype(x.dtype, jnp.floating))))
         if jnp.issubdtype(x.dtype, jnp.floating) and x.size:
             diffs.append(float(np.max(np.abs(x.astype(np.float64) - y.astype(np.float64)))))
     row = {"runs": a.runs, "chunks": a.chunks, "bit_for_bit": same, "max_abs_diff": max(diffs) if diffs else 0.0,
