@@ -87,6 +87,13 @@ def kernel_chain(lines: list[str]) -> tuple[int, int, list[str]]:
     return sum(op not in _FREE for op in ops.values()), max(depth.values()), chain[::-1]
 
 
+def update_body(comps: dict) -> str | None:
+    """The update scan's loop body among `_computations`' computations: the while body with the
+    most dots (counted inside its fusions too), what each update runs; None without a loop."""
+    bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
+    return max(bodies, key=lambda body: _count(r"\bdot\(", _reach(comps, body, into_fusions=True)), default=None)
+
+
 def count_ops(hlo: str) -> dict:
     """Dot instructions anywhere (fused or not) and fusion instructions, in optimized HLO text;
     then the same counts inside the update scan's loop body (the while loop with the most dots,
@@ -94,12 +101,10 @@ def count_ops(hlo: str) -> dict:
     longest chain of dependent kernels (`kernel_chain`)."""
     out = {"dots": len(re.findall(r"\bdot\(", hlo)), "fusions": len(re.findall(r"\bfusion\(", hlo))}
     comps = _computations(hlo)
-    bodies = {m for lines in comps.values() for line in lines for m in re.findall(r"body=%([\w.\-]+)", line)}
-    if bodies:
-        dots = lambda body: _count(r"\bdot\(", _reach(comps, body, into_fusions=True))
-        body = max(bodies, key=dots)
+    body = update_body(comps)
+    if body is not None:
         inside = _reach(comps, body)
-        out["scan_dots"] = dots(body)
+        out["scan_dots"] = _count(r"\bdot\(", _reach(comps, body, into_fusions=True))
         out["scan_fusions"] = _count(r"\bfusion\(", inside)
         out["scan_custom_calls"] = _count(r"\bcustom-call\(", inside)
         out["scan_kernels"], out["scan_depth"], out["scan_chain"] = kernel_chain(comps[body])

@@ -105,7 +105,7 @@ def actor_loss(
     own = jnp.eye(nets.num_agents, dtype=actions.dtype)[:, :, None, None]  # (A, A, 1, 1)
     joint = join_agents(jnp.moveaxis(frozen[None] + own * (actions - frozen)[None], 1, 0))  # (A, B, A*act)
 
-    if nets.critic_inputs == "per_critic":
+    if nets.actor_all_phases:
         # Every phase's critics on agent i's joint action, then agent i's selected phase: the
         # same values and gradients as gathering the selected critics first (the others' get
         # exact zeros), without a gather of parameters between the critic step and this pass.
@@ -114,7 +114,7 @@ def actor_loss(
         q_all = nets.per_agent_q_values(critic_params, batch.obs, joint)  # (A, P, 2, B)
         chosen = (jnp.arange(nets.num_phases)[None, :] == phase[:, None])[:, :, None]  # (A, P, 1)
         min_q = jnp.sum(jnp.where(chosen, jnp.min(q_all, axis=2), 0.0), axis=1)  # (A, B)
-    else:  # "shared" and "per_critic_selected": the selected phase's critics alone
+    else:  # the selected phase's critics alone
         agents = jnp.arange(nets.num_agents)
         selected = jax.tree.map(lambda x: x[agents, phase], critic_params)  # leaves (A, 2, ...)
         min_q = jnp.min(nets.per_agent_twin_q(selected, batch.obs, joint), axis=1)  # (A, B)

@@ -91,6 +91,18 @@ class Networks:
     def critic(self) -> MLP:
         return MLP(self.hidden_sizes, 1)
 
+    # the two things `critic_inputs` picks
+    @property
+    def own_inputs(self) -> bool:
+        """Every critic reads its own copy of its input ("per_critic", "per_critic_selected")."""
+        return self.critic_inputs != "shared"
+
+    @property
+    def actor_all_phases(self) -> bool:
+        """The actor step runs every phase's critics and keeps the selected phase's ("per_critic"),
+        rather than gathering the selected phase's critics first."""
+        return self.critic_inputs == "per_critic"
+
     # Jitted (self is static: a frozen dataclass), so an init outside a compiled program is one
     # program per network shape, not one per random op and layer shape.
     @partial(jax.jit, static_argnums=0)
@@ -145,7 +157,7 @@ class Networks:
         weight gradient back (three more kernels in a row in every update,
         `benchmarks/program_size.py --gpu-target`)."""
         stack = jax.tree.leaves(critic_params)[0].shape[:stack_ndim]
-        if self.critic_inputs != "shared":
+        if self.own_inputs:
             own = inputs.reshape(inputs.shape[: stack_ndim - shared_ndim] + (1,) * shared_ndim + inputs.shape[stack_ndim - shared_ndim:])
             inputs, shared_ndim = jnp.broadcast_to(own, stack + own.shape[stack_ndim:]), 0
         one = lambda params, x: self.critic.apply(params, x)[..., 0]

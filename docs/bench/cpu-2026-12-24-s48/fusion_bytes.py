@@ -1,6 +1,6 @@
 """Bytes each kernel of the update scan's loop body moves, from an optimized HLO (program_size.py --hlo-dir).
 
-For every fusion and custom call in the computation with the most of them (the update scan's body), the bytes
+For every fusion and custom call in the update scan's body (program_size.py's `update_body`), the bytes
 of its output and of its operands, and what its metadata names it after; printed largest first, with the sums
 for products (gemm fusions and cuBLAS calls) and for the rest. Operand bytes count whole operands, so a kernel
 that reads a slice of one (a gather, a dynamic slice) is overstated. No timing of its own: `--profile` sets
@@ -13,9 +13,13 @@ and the bandwidth that implies.
 """
 
 import argparse
-import collections
 import gzip
+import os
 import re
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "benchmarks"))
+from program_size import _computations, update_body  # noqa: E402
 
 SIZES = {"f32": 4, "s32": 4, "u32": 4, "pred": 1, "bf16": 2, "f16": 2, "s8": 1, "u8": 1, "f64": 8, "s64": 8,
          "u64": 8}
@@ -45,29 +49,21 @@ def main():
 
         with open(a.profile) as f:
             timed = {r["op"]: r["us"] for r in json.load(f)["all_ops"]}
-    opener = gzip.open if a.hlo.endswith(".gz") else open
-    shapes, comps, comp = {}, collections.defaultdict(list), None
-    with opener(a.hlo, "rt") as f:
-        for line in f:
-            if line.startswith(("%", "ENTRY")) and line.rstrip().endswith("{"):
-                comp = line.split()[1 if line.startswith("ENTRY") else 0].lstrip("%")
-                continue
-            m = INSTR.match(line)
-            if not m:
-                continue
-            name, shape, op, args = m.groups()
-            shapes[name] = shape
-            if op in ("fusion", "custom-call"):
-                operands = re.findall(r"%([\w.\-]+)", args)
-                meta = re.search(r'op_name="([^"]*)"', line)
-                where = meta.group(1).split("closed_call/")[-1] if meta else ""
-                comps[comp].append((name, shape, operands, where, "__cublas" in line or "gemm" in name))
-    body = max(comps, key=lambda c: len(comps[c]))
+    with (gzip.open if a.hlo.endswith(".gz") else open)(a.hlo, "rt") as f:
+        comps = _computations(f.read())
+    body = update_body(comps)  # the update scan's loop body, as program_size.py counts it
+    shapes = {m.group(1): m.group(2) for lines in comps.values() for line in lines if (m := INSTR.match(line))}
     rows = []
-    for name, shape, operands, where, gemm in comps[body]:
+    for line in comps[body]:
+        m = INSTR.match(line)
+        if not m or m.group(3) not in ("fusion", "custom-call"):
+            continue
+        name, shape, _, args = m.groups()
+        meta = re.search(r'op_name="([^"]*)"', line)
+        where = meta.group(1).split("closed_call/")[-1] if meta else ""
         out = nbytes(shape)
-        inp = sum(nbytes(shapes.get(o, "")) for o in operands)
-        rows.append((out + inp, out, inp, name, gemm, where))
+        inp = sum(nbytes(shapes.get(o, "")) for o in re.findall(r"%([\w.\-]+)", args))
+        rows.append((out + inp, out, inp, name, "__cublas" in line or "gemm" in name, where))
     rows.sort(reverse=True)
     print(f"{body}: {len(rows)} kernels")
     print(f"{'MB moved':>9} {'out MB':>8} {'in MB':>8} {'us':>7} {'TB/s':>5}  kernel  (named after)")
