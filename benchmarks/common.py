@@ -13,7 +13,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from cmsac_jax import gpu_graphs  # noqa: E402
 
-gpu_graphs.enable()  # what train.py runs with (CMSAC_GPU_GRAPHS=off: XLA's defaults)
+gpu_graphs.enable()  # what train.py runs with (CMSAC_GPU_GRAPHS=off: without the graphs)
 
 import jax  # noqa: E402
 

@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from cmsac_jax import gpu_graphs  # noqa: E402
 
-gpu_graphs.enable()  # both sides of the ratio under train.py's flags (CMSAC_GPU_GRAPHS=off: XLA's defaults)
+gpu_graphs.enable()  # both sides of the ratio under train.py's flags (CMSAC_GPU_GRAPHS=off: without the graphs)
 
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402

@@ -13,11 +13,13 @@
 # "flags2" (session 42: cuDNN GEMM fusions; run in session 43 on an H200, 0.97-0.99x; the two
 # Triton flags it also named are unknown to jax 0.11's XLA, which stops at an unknown flag),
 # "together" (the four flags, bfloat16 and the previous critics at once; not yet run), "bytes"
-# (session 48: the programs that move fewer bytes for the same numbers, XLA's dot merger off and
-# algo.critic_inputs=per_critic_selected, alone and together; not yet run) and "tiling" (the
-# exhaustive Triton tiling search; it compiles for minutes, so set UPD_TIMEOUT=300). Every row
-# runs under the default graphs unless it says CMSAC_GPU_GRAPHS=off or names one of their flags
-# in XLA_FLAGS.
+# (the programs that move fewer bytes for the same numbers: XLA's dot merger off and
+# algo.critic_inputs=per_critic_selected, together the default since session 49, against each
+# alone and session 48's default) and "tiling" (the exhaustive Triton tiling search; it compiles
+# for minutes, so set UPD_TIMEOUT=300). Every row runs under the default graphs unless it says
+# CMSAC_GPU_GRAPHS=off or names one of their flags in XLA_FLAGS, and with the dot merger off
+# (gpu_graphs.PROGRAM_FLAGS, since session 49; rows measured before it had the merger on) unless
+# it names the merger's flag.
 #   bash benchmarks/levers.sh runs/levers
 #   LEVERS=updates bash benchmarks/levers.sh runs/levers
 set -uo pipefail
@@ -125,13 +127,14 @@ if [[ " $groups " == *" flags2 "* ]]; then  # session 42: product flags session 
   upd cudnn_gemm_fusion XLA_FLAGS=--xla_gpu_cudnn_gemm_fusion_level=2
   upd default_again
 fi
-if [[ " $groups " == *" bytes "* ]]; then  # session 48: fewer bytes an update, the same numbers
-  upd default
-  upd selected_nomerger XLA_FLAGS=$merger algo.critic_inputs=per_critic_selected
-  upd nomerger XLA_FLAGS=$merger
-  upd selected algo.critic_inputs=per_critic_selected
+merger_on=--xla_gpu_dot_merger_threshold_mb=32  # XLA's own default
+if [[ " $groups " == *" bytes "* ]]; then  # sessions 48-49: fewer bytes an update, the same numbers
+  upd default  # per_critic_selected, merger off
+  upd session48_default XLA_FLAGS=$merger_on algo.critic_inputs=per_critic
+  upd per_critic algo.critic_inputs=per_critic
+  upd merger_on XLA_FLAGS=$merger_on
   upd default_again
-  upd selected_nomerger_again XLA_FLAGS=$merger algo.critic_inputs=per_critic_selected
+  upd session48_default_again XLA_FLAGS=$merger_on algo.critic_inputs=per_critic
 fi
 if [[ " $groups " == *" together "* ]]; then  # every lever that made the update faster, at once
   upd default

@@ -69,18 +69,18 @@ class AlgoConfig:
     # fastest shape; docs/performance.md).
     network_kernel: Literal["xla", "pallas"] = "xla"
     # How the critics' passes are written (the same numbers either way, up to float rounding):
-    # "per_critic": every critic reads its own copy of its input, and the actor step runs every
-    # phase's critics and keeps the selected phase's values (more arithmetic, but on a GPU XLA
-    # fuses each layer's bias and relu into its product and needs no gather or transposes: a
-    # shorter chain of dependent kernels in every update, as XLA compiles it for an H100; on an
-    # H100 both forms ran the update at the same speed, session 34);
+    # "per_critic_selected" (default): every critic reads its own copy of its input, and the
+    # actor step gathers each agent's selected-phase critics (the fewest bytes moved of the
+    # three, as XLA compiles the update for an H100; on an H100 with the dot merger off, the
+    # GPU default, 6,390 updates/s against per_critic's 6,019, and a 16-run sweep at 3.80x one
+    # run's time against 4.13x; on this CPU 1.22-1.25x per_critic's update in the default
+    # config: docs/performance.md, session 49; docs/learner.md);
+    # "per_critic": per_critic_selected's inputs, and the actor step runs every phase's critics
+    # and keeps the selected phase's values (the default before session 49);
     # "shared": the critics that see one input read one copy of it, and the actor step gathers
-    # each agent's selected-phase critics (the fewest operations: faster on a CPU with the paper's
-    # networks). docs/performance.md, session 12.
-    # "per_critic_selected": per_critic's inputs, and the actor step gathers each agent's
-    # selected-phase critics as shared's does (the fewest bytes moved of the three, as XLA
-    # compiles the update for an H100; untimed on a GPU: docs/performance.md, session 48).
-    critic_inputs: Literal["shared", "per_critic", "per_critic_selected"] = "per_critic"
+    # as per_critic_selected's does (the fewest operations: the fastest update on a CPU with the
+    # paper's networks, with train.py's loop as fast as the others there: docs/learner.md).
+    critic_inputs: Literal["shared", "per_critic", "per_critic_selected"] = "per_critic_selected"
 
 
 @dataclass(frozen=True)

@@ -1,5 +1,5 @@
-"""XLA's CUDA graphs with concurrent scheduling, on by default for `train.py`, `evaluate.py` and
-the benchmarks.
+"""The XLA flags that `train.py`, `evaluate.py` and the benchmarks run under on a GPU: XLA's CUDA
+graphs with concurrent scheduling (FLAGS), and XLA's dot merger off (PROGRAM_FLAGS).
 
 On a GPU, XLA already records runs of kernels as CUDA graphs (command buffers). These flags
 also put while loops and conditionals in the graphs (the update scan, the cond that skips
@@ -14,10 +14,21 @@ saved were in the chunks), with a final evaluation as good as the runs at XLA's 
 seed). Graphs of while loops *without* the concurrent scheduling were slower (the chunk 1.93 ->
 2.20 s), so the three flags go together.
 
-  CMSAC_GPU_GRAPHS   `off` (or 0, false, no, none) leaves XLA_FLAGS as it is; unset, empty or
-                     anything else: on
+The dot merger (on in XLA by default, up to 32 MB) merges products that share an operand into
+one larger product. With it off, the update moves fewer bytes (by the count of
+docs/bench/cpu-2026-12-24-s48/fusion_bytes.txt) and a 16-run sweep stays within 4x one run's
+time on an H100: measured in session 49 (docs/performance.md), 5,696 -> 6,019 updates/s alone,
+and with algo.critic_inputs=per_critic_selected (the default since) 6,390 /s and the sweep's 16
+runs at 3.80x one run's against 4.48x. The numbers are the same up to float rounding, and the
+learning curves of two paper runs fell within the nine default seeds' spread.
+
+  CMSAC_GPU_GRAPHS   `off` (or 0, false, no, none): the graphs' FLAGS are not added (the
+                     profiler sees each kernel only then: benchmarks/kernel_profile.py);
+                     PROGRAM_FLAGS still are, so the program is the one that trains. Unset,
+                     empty or anything else: both
   XLA_FLAGS          a flag named there keeps the user's value; the others are added. A path
                      to a file of flags (a value not starting with '-') is left alone.
+                     XLA_FLAGS=--xla_gpu_dot_merger_threshold_mb=32 puts XLA's dot merger back.
 
 The command-buffer list is the one measured: it names its command types in full rather than
 adding WHILE and CONDITIONAL to XLA's default list, so types that XLA's list may hold beyond
@@ -39,6 +50,7 @@ FLAGS = (
     "--xla_gpu_graph_min_graph_size=1",
     "--xla_gpu_command_buffer_scheduling_mode=CONCURRENT",
 )
+PROGRAM_FLAGS = ("--xla_gpu_dot_merger_threshold_mb=0",)
 
 
 def _name(flag: str) -> str:
@@ -56,8 +68,9 @@ def add_flags(xla_flags: str, flags: Sequence[str]) -> str:
 
 
 def merged_flags(xla_flags: str, setting: str = "") -> str:
-    """`xla_flags` with FLAGS added (`add_flags`; `setting` off: `xla_flags` unchanged)."""
-    return xla_flags if setting.strip().lower() in OFF else add_flags(xla_flags, FLAGS)
+    """`xla_flags` with PROGRAM_FLAGS and FLAGS added (`add_flags`); `setting` off: PROGRAM_FLAGS only."""
+    graphs = () if setting.strip().lower() in OFF else FLAGS
+    return add_flags(xla_flags, (*PROGRAM_FLAGS, *graphs))
 
 
 def enable() -> str:

@@ -78,7 +78,7 @@ class Networks:
     # "shared": critics that see one input read one copy; "per_critic" and "per_critic_selected":
     # each its own copy (`_stacked_q`; the two differ in the actor loss's critic pass,
     # `losses.actor_loss`; config key algo.critic_inputs)
-    critic_inputs: str = "per_critic"
+    critic_inputs: str = "per_critic_selected"
 
     def __post_init__(self):  # a list of sizes works too: the jitted inits hash this description
         object.__setattr__(self, "hidden_sizes", tuple(int(h) for h in self.hidden_sizes))

@@ -8,10 +8,13 @@ from conftest import ROOT
 from cmsac_jax import gpu_graphs
 
 CONCURRENT = "--xla_gpu_command_buffer_scheduling_mode=CONCURRENT"
+ALL = [*gpu_graphs.PROGRAM_FLAGS, *gpu_graphs.FLAGS]
+NO_MERGER = "--xla_gpu_dot_merger_threshold_mb=0"
 
 
-def test_all_three_flags_are_added_to_empty_xla_flags():
-    assert gpu_graphs.merged_flags("").split() == list(gpu_graphs.FLAGS)
+def test_the_graphs_and_the_dot_merger_off_are_added_to_empty_xla_flags():
+    assert gpu_graphs.merged_flags("").split() == ALL
+    assert NO_MERGER in ALL and CONCURRENT in ALL and len(ALL) == 4
 
 
 def test_a_flag_the_user_set_keeps_its_value_and_the_others_are_added():
@@ -19,15 +22,22 @@ def test_a_flag_the_user_set_keeps_its_value_and_the_others_are_added():
     merged = gpu_graphs.merged_flags(user).split()
     assert merged[:2] == user.split()
     assert CONCURRENT not in merged
-    assert gpu_graphs.FLAGS[0] in merged and gpu_graphs.FLAGS[1] in merged
-    assert len(merged) == 4
+    assert gpu_graphs.FLAGS[0] in merged and gpu_graphs.FLAGS[1] in merged and NO_MERGER in merged
+    assert len(merged) == 5
 
 
-def test_off_leaves_xla_flags_as_they_are():
+def test_the_user_can_put_the_dot_merger_back():
+    merged = gpu_graphs.merged_flags("--xla_gpu_dot_merger_threshold_mb=32").split()
+    assert merged == ["--xla_gpu_dot_merger_threshold_mb=32", *gpu_graphs.FLAGS]
+
+
+def test_off_leaves_out_the_graphs_but_not_the_dot_merger_setting():
+    """CMSAC_GPU_GRAPHS=off is for the profiler, which sees each kernel only without the graphs:
+    the program it profiles is still the one that trains."""
     for setting in ("off", "OFF", "0"):
-        assert gpu_graphs.merged_flags("", setting) == ""
-        assert gpu_graphs.merged_flags("--xla_dump_to=/tmp/d", setting) == "--xla_dump_to=/tmp/d"
-    assert gpu_graphs.merged_flags("", "on").split() == list(gpu_graphs.FLAGS)
+        assert gpu_graphs.merged_flags("", setting) == NO_MERGER
+        assert gpu_graphs.merged_flags("--xla_dump_to=/tmp/d", setting).split() == ["--xla_dump_to=/tmp/d", NO_MERGER]
+    assert gpu_graphs.merged_flags("", "on").split() == ALL
 
 
 def test_a_flagfile_is_left_alone():
@@ -35,15 +45,16 @@ def test_a_flagfile_is_left_alone():
     assert gpu_graphs.merged_flags("/etc/xla_flags.txt") == "/etc/xla_flags.txt"
 
 
-def test_enable_sets_the_flags_unless_switched_off(monkeypatch):
+def test_enable_sets_the_flags_and_off_leaves_out_the_graphs(monkeypatch):
     monkeypatch.setenv("XLA_FLAGS", "")  # recorded, so the test's own value is undone afterwards
     monkeypatch.delenv("XLA_FLAGS")
     monkeypatch.setenv(gpu_graphs.ENV_VAR, "off")
-    assert gpu_graphs.enable() == ""
-    assert "XLA_FLAGS" not in os.environ
+    assert gpu_graphs.enable() == NO_MERGER
+    assert os.environ["XLA_FLAGS"] == NO_MERGER
+    monkeypatch.delenv("XLA_FLAGS")
     monkeypatch.delenv(gpu_graphs.ENV_VAR)
-    assert gpu_graphs.enable().split() == list(gpu_graphs.FLAGS)
-    assert os.environ["XLA_FLAGS"].split() == list(gpu_graphs.FLAGS)
+    assert gpu_graphs.enable().split() == ALL
+    assert os.environ["XLA_FLAGS"].split() == ALL
 
 
 def test_a_process_with_the_flags_computes_on_the_cpu():
@@ -56,7 +67,7 @@ def test_a_process_with_the_flags_computes_on_the_cpu():
     assert proc.returncode == 0, proc.stderr
     value, flags = proc.stdout.strip().splitlines()[-2:]
     assert abs(float(value) - 3 * 0.8414709848) < 1e-5
-    assert flags.split() == list(gpu_graphs.FLAGS)
+    assert flags.split() == ALL
 
 
 def test_a_flagfile_survives_the_imports_and_is_read(tmp_path):

@@ -269,7 +269,7 @@ def _with(cfg: Config, **changes) -> Config:
     ({}, {"train.update_unroll": 2}),
     ({"algo.critic_update": "selected"}, {"train.update_unroll": 2}),
     ({}, {"algo.network_kernel": "pallas"}),  # on a CPU its kernels run in Pallas' interpreter
-    ({}, {"algo.critic_inputs": "shared"}),  # the default is per_critic
+    ({}, {"algo.critic_inputs": "shared"}),  # the default is per_critic_selected
 ])
 def test_speed_variants_give_the_same_learner(trainer, hp, one_chunk, base, lever):
     """Unrolling the update scan, the Pallas kernels for the networks, or the critics' shared
