@@ -13,9 +13,10 @@ other thunk (a while loop's own event spans its body's, so only the body's are c
   python benchmarks/kernel_profile.py --part updates --config configs/paper_ellipse_cmsac.yaml \
       --out runs/bench/kernels_updates.json
 
-On a GPU, run it with CMSAC_GPU_GRAPHS=off (without the CUDA graphs, the same program). Under the concurrent CUDA graphs that
-train.py uses by default, the profiler sees the graphs' few ungraphed events and not the kernels
-inside them (about 2 events an update on an H100 in session 48), so its table is not the part's.
+On a GPU, run it with CMSAC_GPU_GRAPHS=off (without the CUDA graphs; the same program). Under the
+concurrent CUDA graphs that train.py uses by default, the profiler sees the graphs' few ungraphed
+events and not the kernels inside them (about 2 events an update on an H100 in session 48), so its
+table is not the part's.
 
 `--runs R` traces the part for R runs at once, vmapped as a sweep's program runs them (each run's
 carry a copy of one run's; the updates of every run sample one shared buffer, where a sweep's runs

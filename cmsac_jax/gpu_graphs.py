@@ -68,7 +68,8 @@ def add_flags(xla_flags: str, flags: Sequence[str]) -> str:
 
 
 def merged_flags(xla_flags: str, setting: str = "") -> str:
-    """`xla_flags` with PROGRAM_FLAGS and FLAGS added (`add_flags`); `setting` off: PROGRAM_FLAGS only."""
+    """`xla_flags` with PROGRAM_FLAGS and FLAGS added (`add_flags`); `setting` off: PROGRAM_FLAGS
+    only."""
     graphs = () if setting.strip().lower() in OFF else FLAGS
     return add_flags(xla_flags, (*PROGRAM_FLAGS, *graphs))
 

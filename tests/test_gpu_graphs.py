@@ -36,7 +36,8 @@ def test_off_leaves_out_the_graphs_but_not_the_dot_merger_setting():
     the program it profiles is still the one that trains."""
     for setting in ("off", "OFF", "0"):
         assert gpu_graphs.merged_flags("", setting) == NO_MERGER
-        assert gpu_graphs.merged_flags("--xla_dump_to=/tmp/d", setting).split() == ["--xla_dump_to=/tmp/d", NO_MERGER]
+        merged = gpu_graphs.merged_flags("--xla_dump_to=/tmp/d", setting)
+        assert merged.split() == ["--xla_dump_to=/tmp/d", NO_MERGER]
     assert gpu_graphs.merged_flags("", "on").split() == ALL
 
 
