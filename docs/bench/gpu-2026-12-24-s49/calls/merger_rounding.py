@@ -25,9 +25,9 @@ def leaf_gaps(a, b):
     """(path, max |a - b|, that over max |a|) for each float leaf of two like trees."""
     rows = []
     for (path, x), y in zip(jax.tree_util.tree_leaves_with_path(a), jax.tree.leaves(b)):
-        x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
-        if not np.issubdtype(np.asarray(x).dtype, np.floating) or not x.size:
+        if not np.issubdtype(np.asarray(x).dtype, np.floating) or not np.size(x):
             continue
+        x, y = np.asarray(x, np.float64), np.asarray(y, np.float64)
         gap = float(np.nanmax(np.abs(x - y))) if np.isfinite(x).any() else 0.0
         scale = float(np.nanmax(np.abs(x)))
         rows.append((jax.tree_util.keystr(path), gap, gap / scale if scale else gap))
