@@ -73,8 +73,9 @@ class AlgoConfig:
     # actor step gathers each agent's selected-phase critics (the fewest bytes moved of the
     # three, as XLA compiles the update for an H100; on an H100 with the dot merger off, the
     # GPU default, 6,390 updates/s against per_critic's 6,019, and a 16-run sweep at 3.80x one
-    # run's time against 4.13x; on this CPU 1.22-1.25x per_critic's update in the default
-    # config: docs/performance.md, session 49; docs/learner.md);
+    # run's time against 4.13x: docs/performance.md, session 49; on this CPU 1.22-1.25x
+    # per_critic's update with the default config's networks at batch 512, session 48's rows
+    # in docs/learner.md);
     # "per_critic": per_critic_selected's inputs, and the actor step runs every phase's critics
     # and keeps the selected phase's values (the default before session 49);
     # "shared": the critics that see one input read one copy of it, and the actor step gathers
